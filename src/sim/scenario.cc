@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "config/yaml_reader.h"
 #include "sim/controller_factory.h"
 
 namespace lipmwalk::sim {
@@ -13,100 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-// Reads nodes of one file; every failure names the file, the line and column, and the key.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key,
-                         const std::string& what) const {
-    Fail(at.Mark(), key, what);
-  }
-
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& key,
-                         const std::string& what) const {
-    std::ostringstream s;
-    s << file_;
-    if (!mark.is_null()) s << ':' << mark.line + 1 << ':' << mark.column + 1;
-    s << ": " << (key.empty() ? std::string("(top level)") : key) << ": " << what;
-    throw ScenarioError(s.str());
-  }
-
-  void RequireMap(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) Fail(n, key, "expected a map of keys");
-  }
-
-  // Every key of `map` must be in `allowed`.
-  void CheckKeys(const YAML::Node& map, const std::string& where,
-                 const std::vector<std::string>& allowed) const {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const YAML::Node k = it->first;  // a copy: it->first is a temporary
-      const std::string name = k.IsScalar() ? k.Scalar() : std::string("?");
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        Fail(k, Child(where, name), "unknown key (allowed: " + Join(allowed) + ")");
-      }
-    }
-  }
-
-  static std::string Child(const std::string& where, const std::string& key) {
-    return where.empty() ? key : where + "." + key;
-  }
-
-  double Number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
-    if (!n.IsScalar()) Fail(n, key, "expected a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
-      Fail(n, key, "expected a number, got '" + n.Scalar() + "'");
-    }
-    if (v < lo || v > hi) {
-      std::ostringstream s;
-      s << "value " << n.Scalar() << " out of range [" << lo << ", " << hi << "]";
-      Fail(n, key, s.str());
-    }
-    return v;
-  }
-
-  long long Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
-    if (!n.IsScalar()) Fail(n, key, "expected an integer");
-    long long v = 0;
-    if (!YAML::convert<long long>::decode(n, v)) {
-      Fail(n, key, "expected an integer, got '" + n.Scalar() + "'");
-    }
-    if (v < lo || v > hi) {
-      Fail(n, key,
-           "value " + n.Scalar() + " out of range [" + std::to_string(lo) + ", " +
-               std::to_string(hi) + "]");
-    }
-    return v;
-  }
-
-  bool Bool(const YAML::Node& n, const std::string& key) const {
-    bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
-      Fail(n, key, "expected true or false" + (n.IsScalar() ? ", got '" + n.Scalar() + "'" : ""));
-    }
-    return v;
-  }
-
-  std::string OneOf(const YAML::Node& n, const std::string& key,
-                    const std::vector<std::string>& values) const {
-    if (!n.IsScalar()) Fail(n, key, "expected one of: " + Join(values));
-    const std::string v = n.Scalar();
-    if (std::find(values.begin(), values.end(), v) == values.end()) {
-      Fail(n, key, "'" + v + "' is not one of: " + Join(values));
-    }
-    return v;
-  }
-
- private:
-  std::string file_;
-};
+using Reader = config::YamlReader<ScenarioError>;
 
 SensorNoise ReadNoise(const Reader& r, const YAML::Node& n, std::string* name) {
   if (n.IsScalar()) {

@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "config/params_yaml.h"
+#include "config/yaml_reader.h"
 #include "sim/scenario.h"
 #include "tune/objective.h"
 
@@ -22,86 +23,13 @@ namespace fs = std::filesystem;
 // The default window starts this long after the first walk command (the walk has settled) [s].
 constexpr double kDefaultWindowDelayS = 3.0;
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 std::string Num(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
 
-// Reads the nodes of one spec; every failure names the file, the line and column, and the key.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  const std::string& file() const { return file_; }
-
-  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key,
-                         const std::string& what) const {
-    Fail(at.Mark(), key, what);
-  }
-
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& key,
-                         const std::string& what) const {
-    std::ostringstream s;
-    s << file_;
-    if (!mark.is_null()) s << ':' << mark.line + 1 << ':' << mark.column + 1;
-    s << ": " << (key.empty() ? std::string("(top level)") : key) << ": " << what;
-    throw TuneSpecError(s.str());
-  }
-
-  void RequireMap(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) Fail(n, key, "expected a map of keys");
-  }
-
-  void CheckKeys(const YAML::Node& map, const std::string& where,
-                 const std::vector<std::string>& allowed) const {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const YAML::Node k = it->first;  // a copy: it->first is a temporary
-      const std::string name = k.IsScalar() ? k.Scalar() : std::string("?");
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        Fail(k, where.empty() ? name : where + "." + name,
-             "unknown key (allowed: " + Join(allowed) + ")");
-      }
-    }
-  }
-
-  double Number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
-    double v = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
-      Fail(n, key, "expected a number" + (n.IsScalar() ? ", got '" + n.Scalar() + "'" : ""));
-    }
-    if (v < lo || v > hi) {
-      Fail(n, key, "value " + n.Scalar() + " out of range [" + Num(lo) + ", " + Num(hi) + "]");
-    }
-    return v;
-  }
-
-  long long Integer(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
-    long long v = 0;
-    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
-      Fail(n, key, "expected an integer" + (n.IsScalar() ? ", got '" + n.Scalar() + "'" : ""));
-    }
-    if (v < lo || v > hi) {
-      Fail(n, key,
-           "value " + n.Scalar() + " out of range [" + std::to_string(lo) + ", " +
-               std::to_string(hi) + "]");
-    }
-    return v;
-  }
-
-  std::string String(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) Fail(n, key, "expected a string");
-    return n.Scalar();
-  }
-
- private:
-  std::string file_;
-};
+using Reader = config::YamlReader<TuneSpecError>;
 
 // What VisitParams says about a key.
 struct ParamInfo {
