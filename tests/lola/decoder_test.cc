@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "alloc_counter.h"
+#include "common/alloc_counter.h"
 #include "lola/emulator.h"
 #include "lola_test_util.h"
 
@@ -458,9 +458,9 @@ GTEST_TEST(DecoderTest, NoAllocation) {
   Decoder d;
   SensorFrame f;
   LolaSensors s;
-  const long before = testing::AllocationCount();
+  const long before = lipmwalk::testing::AllocationCount();
   for (int k = 0; k < 1000; ++k) d.Decode(b.data(), b.size(), k * 0.012, &f, &s);
-  EXPECT_EQ(testing::AllocationCount() - before, 0);
+  EXPECT_EQ(lipmwalk::testing::AllocationCount() - before, 0);
   EXPECT_EQ(d.counters().packets, 1000u);
 }
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "alloc_counter.h"
+#include "common/alloc_counter.h"
 #include "lola/emulator.h"
 #include "lola_test_util.h"
 
@@ -165,12 +165,12 @@ GTEST_TEST(EncoderTest, NoAllocationPerCycle) {
   const Leds leds = AllLeds();
   LolaJointArray q = Ramp(0.0, 0.01), s = Ramp(0.9, 0.0);
   std::size_t total = 0;
-  const long before = testing::AllocationCount();
+  const long before = lipmwalk::testing::AllocationCount();
   for (int k = 0; k < 1000; ++k) {
     q[k % kNumLolaJoints] += 1e-3;
     total += encoder.Encode(q, s, &leds).size;
   }
-  EXPECT_EQ(testing::AllocationCount() - before, 0);
+  EXPECT_EQ(lipmwalk::testing::AllocationCount() - before, 0);
   EXPECT_EQ(total, 1000u * 786u);
 }
 

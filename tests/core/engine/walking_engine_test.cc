@@ -14,59 +14,17 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/alloc_counter.h"  // counts this program's heap allocations
 #include "core/body/body_model.h"
 #include "core/body/com_placement.h"
 #include "core/body/kinematics.h"
 #include "core/body/nao_data.h"
 #include "echo_torso.h"
 
-// Heap allocations are counted while g_count_allocations is set (NoHeapAllocationPerCycle). Every
-// replaceable form of the global operator new goes through CountedAlloc.
-namespace {
-bool g_count_allocations = false;
-long g_allocations = 0;
-void* volatile g_escape = nullptr;
-void* CountedAlloc(std::size_t size, std::size_t alignment) {
-  if (g_count_allocations) ++g_allocations;
-  if (size == 0) size = 1;
-  void* p = nullptr;
-  if (alignment <= alignof(std::max_align_t)) {
-    p = std::malloc(size);
-  } else if (posix_memalign(&p, alignment, size) != 0) {
-    p = nullptr;
-  }
-  return p;
-}
-void* ThrowingAlloc(std::size_t size, std::size_t alignment) {
-  if (void* p = CountedAlloc(size, alignment)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-void* operator new(std::size_t size) { return ThrowingAlloc(size, 0); }
-void* operator new[](std::size_t size) { return ThrowingAlloc(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return ThrowingAlloc(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return ThrowingAlloc(size, static_cast<std::size_t>(a));
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return CountedAlloc(size, 0);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return CountedAlloc(size, 0);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
 namespace lipmwalk {
 namespace {
+
+void* volatile g_escape = nullptr;  // keeps the probe's allocation from being optimised away
 
 const body::RobotData& Nao() { return body::NaoData(); }
 
@@ -204,11 +162,9 @@ GTEST_TEST(WalkingEngineTest, NoHeapAllocationPerCycle) {
   long allocations = 0;
   for (const Segment& segment : segments) {
     for (int k = 0; k < segment.cycles; ++k) {
-      g_allocations = 0;
-      g_count_allocations = true;
+      const long before = testing::AllocationCount();
       const MotionOutput& out = loop.Step(segment.request);
-      g_count_allocations = false;
-      allocations += g_allocations;
+      allocations += testing::AllocationCount() - before;
       ++walk_states[static_cast<int>(out.state)];
       if (out.support_leg != SupportLeg::kBoth && out.support_leg != last_support) {
         ++support_changes;
@@ -220,12 +176,10 @@ GTEST_TEST(WalkingEngineTest, NoHeapAllocationPerCycle) {
   }
   EXPECT_EQ(allocations, 0);
   // the counter does count: one vector, built where the optimiser cannot drop it
-  g_allocations = 0;
-  g_count_allocations = true;
+  const long before = testing::AllocationCount();
   std::vector<double> probe(16, 1.0);
   g_escape = probe.data();
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations, 1);
+  EXPECT_EQ(testing::AllocationCount() - before, 1);
   // the run covered what it claims
   EXPECT_GE(loop.cycles(), 1000);
   for (int s = 0; s < 4; ++s) EXPECT_GT(walk_states[s], 0) << "walk state " << s;

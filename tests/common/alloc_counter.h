@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <new>
 
-namespace lipmwalk::lola::testing {
+namespace lipmwalk::testing {
 inline long g_allocations = 0;
 inline long AllocationCount() { return g_allocations; }
 inline void* CountedAlloc(std::size_t size, std::size_t alignment) {
@@ -25,21 +25,21 @@ inline void* ThrowingAlloc(std::size_t size, std::size_t alignment) {
   if (void* p = CountedAlloc(size, alignment)) return p;
   throw std::bad_alloc();
 }
-}  // namespace lipmwalk::lola::testing
+}  // namespace lipmwalk::testing
 
-void* operator new(std::size_t size) { return lipmwalk::lola::testing::ThrowingAlloc(size, 0); }
-void* operator new[](std::size_t size) { return lipmwalk::lola::testing::ThrowingAlloc(size, 0); }
+void* operator new(std::size_t size) { return lipmwalk::testing::ThrowingAlloc(size, 0); }
+void* operator new[](std::size_t size) { return lipmwalk::testing::ThrowingAlloc(size, 0); }
 void* operator new(std::size_t size, std::align_val_t a) {
-  return lipmwalk::lola::testing::ThrowingAlloc(size, static_cast<std::size_t>(a));
+  return lipmwalk::testing::ThrowingAlloc(size, static_cast<std::size_t>(a));
 }
 void* operator new[](std::size_t size, std::align_val_t a) {
-  return lipmwalk::lola::testing::ThrowingAlloc(size, static_cast<std::size_t>(a));
+  return lipmwalk::testing::ThrowingAlloc(size, static_cast<std::size_t>(a));
 }
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return lipmwalk::lola::testing::CountedAlloc(size, 0);
+  return lipmwalk::testing::CountedAlloc(size, 0);
 }
 void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return lipmwalk::lola::testing::CountedAlloc(size, 0);
+  return lipmwalk::testing::CountedAlloc(size, 0);
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
