@@ -69,6 +69,22 @@ IoStatus FromErrno(int e) {
   return IoStatus::kError;
 }
 
+// After a read or write that moved nothing and set errno `e`: kOk when it may be tried again
+// (interrupted, or the socket became ready before the deadline), else the status to return.
+IoStatus AwaitRetry(int fd, short events, int e, Clock::time_point deadline, int* err) {
+  if (e == EINTR) return IoStatus::kOk;
+  if (e != EAGAIN && e != EWOULDBLOCK) {
+    SetErr(err, e);
+    return FromErrno(e);
+  }
+  const int ready = WaitFor(fd, events, deadline);
+  if (ready < 0) {
+    SetErr(err, errno);
+    return IoStatus::kError;
+  }
+  return ready == 0 ? IoStatus::kTimeout : IoStatus::kOk;
+}
+
 }  // namespace
 
 const char* IoStatusName(IoStatus status) {
@@ -181,18 +197,8 @@ IoStatus ReadFully(int fd, std::uint8_t* buffer, std::size_t size, std::size_t* 
       continue;
     }
     if (n == 0) return IoStatus::kClosed;  // EOF
-    const int e = errno;
-    if (e == EINTR) continue;
-    if (e != EAGAIN && e != EWOULDBLOCK) {
-      SetErr(err, e);
-      return FromErrno(e);
-    }
-    const int ready = WaitFor(fd, POLLIN, deadline);
-    if (ready < 0) {
-      SetErr(err, errno);
-      return IoStatus::kError;
-    }
-    if (ready == 0) return IoStatus::kTimeout;
+    const IoStatus s = AwaitRetry(fd, POLLIN, errno, deadline, err);
+    if (s != IoStatus::kOk) return s;
   }
   return IoStatus::kOk;
 }
@@ -209,18 +215,8 @@ IoStatus ReadSome(int fd, std::uint8_t* buffer, std::size_t size, std::size_t* g
       return IoStatus::kOk;
     }
     if (n == 0) return IoStatus::kClosed;
-    const int e = errno;
-    if (e == EINTR) continue;
-    if (e != EAGAIN && e != EWOULDBLOCK) {
-      SetErr(err, e);
-      return FromErrno(e);
-    }
-    const int ready = WaitFor(fd, POLLIN, deadline);
-    if (ready < 0) {
-      SetErr(err, errno);
-      return IoStatus::kError;
-    }
-    if (ready == 0) return IoStatus::kTimeout;
+    const IoStatus s = AwaitRetry(fd, POLLIN, errno, deadline, err);
+    if (s != IoStatus::kOk) return s;
   }
 }
 
@@ -234,18 +230,8 @@ IoStatus WriteFully(int fd, const std::uint8_t* data, std::size_t size, std::siz
       *written += static_cast<std::size_t>(n);
       continue;
     }
-    const int e = (n < 0) ? errno : EAGAIN;
-    if (e == EINTR) continue;
-    if (e != EAGAIN && e != EWOULDBLOCK) {
-      SetErr(err, e);
-      return FromErrno(e);
-    }
-    const int ready = WaitFor(fd, POLLOUT, deadline);
-    if (ready < 0) {
-      SetErr(err, errno);
-      return IoStatus::kError;
-    }
-    if (ready == 0) return IoStatus::kTimeout;
+    const IoStatus s = AwaitRetry(fd, POLLOUT, n < 0 ? errno : EAGAIN, deadline, err);
+    if (s != IoStatus::kOk) return s;
   }
   return IoStatus::kOk;
 }
