@@ -77,6 +77,7 @@ observer:                        # paper section 3: CoM observer and pendulum co
   orientation_filter_gain: 0.02  # [-] accelerometer weight per cycle of that filter
   gyro_ankle_pitch_gain: 0.0     # [rad s/rad] beyond the paper: torso pitch rate fed into the ankle pitch
   gyro_ankle_roll_gain: 0.0      # [rad s/rad] torso roll rate fed into the ankle roll
+  measured_odometry: true        # beyond the paper: odometry takes the step between the soles measured at each support change (false = the commanded steps)
 
 stiffness:                       # the Nao's joint stiffness scale, 0..1
   legs: 0.9

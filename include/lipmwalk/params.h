@@ -131,6 +131,11 @@ struct ObserverParams {
   /// Beyond the paper: torso pitch/roll rate feedback into the ankles (0 = off) [rad per rad/s].
   double gyro_ankle_pitch_gain = 0.0;
   double gyro_ankle_roll_gain = 0.0;
+  /// Beyond the paper: at each support change the odometry (and the target mode's frame) takes
+  /// the step between the soles measured from the joint angles instead of the commanded step, so
+  /// that it follows what the legs did (servo lag lengthens the steps); the commanded step stays
+  /// where the measurement is invalid or implausible (observer.enabled = false: commanded only).
+  bool measured_odometry = true;
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -242,6 +247,7 @@ void VisitParams(P& p, Visitor&& visit) {
         "rad s/rad");
   visit("observer.gyro_ankle_roll_gain", ob.gyro_ankle_roll_gain, ParamRange{-1.0, 1.0},
         "rad s/rad");
+  visit("observer.measured_odometry", ob.measured_odometry, ParamRange{0, 1}, "-");
 
   auto& sf = p.stiffness;
   visit("stiffness.legs", sf.legs, ParamRange{0.0, 1.0}, "-");

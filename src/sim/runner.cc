@@ -104,6 +104,9 @@ std::string CsvHeader() {
                         "next_step_x",
                         "next_step_y",
                         "next_step_theta",
+                        "feet_measured_x",
+                        "feet_measured_y",
+                        "feet_measured_theta",
                         "faults"}) {
     h.Add(std::string(c));
   }
@@ -322,11 +325,27 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
         row.Add(v);
       }
       const Eigen::Vector3d p_0L = to_start(gt.p_WS[0]), p_0R = to_start(gt.p_WS[1]);
-      for (double v :
-           {out.debug.com_target[0], out.debug.com_target[1], out.debug.com_estimated[0],
-            out.debug.com_estimated[1], out.phase, p_0L.x(), p_0L.y(), p_0L.z(), p_0R.x(), p_0R.y(),
-            p_0R.z(), out.debug.t, out.debug.t_e, out.debug.pivot[0], out.debug.pivot[1],
-            out.debug.next_step.x, out.debug.next_step.y, out.debug.next_step.theta}) {
+      for (double v : {out.debug.com_target[0],
+                       out.debug.com_target[1],
+                       out.debug.com_estimated[0],
+                       out.debug.com_estimated[1],
+                       out.phase,
+                       p_0L.x(),
+                       p_0L.y(),
+                       p_0L.z(),
+                       p_0R.x(),
+                       p_0R.y(),
+                       p_0R.z(),
+                       out.debug.t,
+                       out.debug.t_e,
+                       out.debug.pivot[0],
+                       out.debug.pivot[1],
+                       out.debug.next_step.x,
+                       out.debug.next_step.y,
+                       out.debug.next_step.theta,
+                       out.debug.feet_measured.x,
+                       out.debug.feet_measured.y,
+                       out.debug.feet_measured.theta}) {
         row.Add(v);
       }
       row.Add(static_cast<int>(out.debug.faults));

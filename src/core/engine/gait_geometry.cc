@@ -22,6 +22,24 @@ Pose2 SupportSolePose(const Params& params, SupportLeg support) {
   return {c.x(), c.y(), 0.0};
 }
 
+Pose2 CalcMeasuredStep(const Params& params, SupportLeg old_support, const Pose2& X_LR) {
+  const SupportLeg new_support = OtherLeg(old_support);
+  const Pose2 X_old_new = old_support == SupportLeg::kLeft ? X_LR : Inverse(X_LR);
+  return Compose(Compose(SupportSolePose(params, old_support), X_old_new),
+                 Inverse(SupportSolePose(params, new_support)));
+}
+
+Pose2 CalcOdometryStep(const Params& params, SupportLeg old_support, const Pose2& commanded,
+                       const Pose2& X_LR) {
+  constexpr double kMaxDeviation = 0.03;    // [m]
+  constexpr double kMaxYawDeviation = 0.2;  // [rad]
+  const Pose2 measured = CalcMeasuredStep(params, old_support, X_LR);
+  const bool plausible = std::abs(measured.x - commanded.x) <= kMaxDeviation &&
+                         std::abs(measured.y - commanded.y) <= kMaxDeviation &&
+                         std::abs(WrapAngle(measured.theta - commanded.theta)) <= kMaxYawDeviation;
+  return plausible ? Pose2{measured.x, measured.y, commanded.theta} : commanded;
+}
+
 Eigen::Vector2d EffectiveStep(const Params& /*params*/, const Pose2& step,
                               SupportLeg /*next_support*/) {
   return {step.x, step.y};

@@ -41,6 +41,20 @@ Eigen::Vector2d SupportSolePoint(const Params& params, SupportLeg support);
 /// The support sole's ground pose (x, y, yaw) when a phase ends, in its end frame: (c, 0).
 Pose2 SupportSolePose(const Params& params, SupportLeg support);
 
+/// The step s_{N+1} (Q_{N+1}(end) in Q_N(end)) that puts the soles where they were measured: the
+/// inverse of the foot placement, s = P_old X_old,new P_new^-1 with P the SupportSolePose.
+/// @param old_support the support leg of phase N (the new support is the other leg)
+/// @param X_LR        the right sole in the left sole's ground frame (MeasuredCom::X_LR)
+Pose2 CalcMeasuredStep(const Params& params, SupportLeg old_support, const Pose2& X_LR);
+
+/// The step the odometry takes at a support change (observer.measured_odometry): the measured
+/// translation (servo lag makes the real steps longer than the commanded ones) with the commanded
+/// rotation (a sole's yaw slip is not in the joint angles, and the measured relative yaw made the
+/// heading worse: doc/parameters.md). The commanded step where the measured one is implausible:
+/// more than 3 cm or 0.2 rad from it (a foot not down, a stumble).
+Pose2 CalcOdometryStep(const Params& params, SupportLeg old_support, const Pose2& commanded,
+                       const Pose2& X_LR);
+
 /// The pendulum's step: Q_{N+1}(start)'s origin in Q_N(end), s.xy [m] (the frames rotate about
 /// their origins, so the rotation adds no translation).
 /// @param step         s_{N+1} from the planner (Q_{N+1}(end) in Q_N(end))

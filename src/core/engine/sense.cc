@@ -63,14 +63,21 @@ MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double
   const Eigen::Matrix3d R_GT = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                                    .toRotationMatrix();
+  std::array<Eigen::Vector3d, 2> p_GS;  // the soles in G [m]
+  std::array<double, 2> heading{};      // the soles' headings in G [rad]
   for (body::Side side : {body::Side::kLeft, body::Side::kRight}) {
+    const int i = body::Index(side);
     const Eigen::Isometry3d X_TS = body::CalcSolePose(model, poses, side);
-    const Eigen::Vector3d p_GSC = R_GT * (m.p_TC - X_TS.translation());  // sole to CoM, in G
+    p_GS[i] = R_GT * X_TS.translation();
     // the sole's heading in G: its x axis projected on the ground
     const Eigen::Vector3d x_S = R_GT * X_TS.linear().col(0);
-    const double heading = std::atan2(x_S.y(), x_S.x());
-    m.p_SC[body::Index(side)] = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitZ()) * p_GSC;
+    heading[i] = std::atan2(x_S.y(), x_S.x());
+    const Eigen::Vector3d p_GSC = R_GT * m.p_TC - p_GS[i];  // sole to CoM, in G
+    m.p_SC[i] = Eigen::AngleAxisd(-heading[i], Eigen::Vector3d::UnitZ()) * p_GSC;
   }
+  const Eigen::Vector2d p_LR =
+      Eigen::Rotation2Dd(-heading[0]) * (p_GS[1] - p_GS[0]).head<2>();  // left sole to right
+  m.X_LR = {p_LR.x(), p_LR.y(), WrapAngle(heading[1] - heading[0])};
   return m;
 }
 

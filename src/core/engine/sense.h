@@ -16,6 +16,7 @@
 #include "lipmwalk/joints.h"
 #include "lipmwalk/motion_output.h"
 #include "lipmwalk/sensor_frame.h"
+#include "lipmwalk/types.h"
 
 namespace lipmwalk::engine {
 
@@ -50,6 +51,9 @@ struct MeasuredCom {
   /// sole, z up), [left, right] [m]. This is the paper's x_m seen from each foot (section 3.1).
   std::array<Eigen::Vector3d, 2> p_SC;
   Eigen::Vector3d p_TC;  ///< CoM in the torso frame [m]
+  /// The right sole in the left sole's ground frame (the left sole's heading, gravity-aligned,
+  /// projected on the ground): the measured step between the feet [m], [rad].
+  Pose2 X_LR;
 };
 
 /// The CoM relative to both soles from the measured joint angles and the torso roll/pitch

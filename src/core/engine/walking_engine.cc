@@ -81,6 +81,16 @@ struct WalkingEngine::Impl {
     return Compose(X_WQ, engine::CalcRobotFrameInEndFrame(params, s.feet, u));
   }
 
+  // The step a phase handed over with: the commanded one, or the measured one
+  // (observer.measured_odometry).
+  Pose2 ExecutedStep(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) const {
+    const Pose2& commanded = slot.feet.next_step;
+    if (!params.observer.enabled || !params.observer.measured_odometry || !measurement_ok) {
+      return commanded;
+    }
+    return engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
+  }
+
   // The window over which a swing foot turns by `rotation` in a phase of `duration`.
   engine::TurnWindow TurnWindowFor(double rotation, double duration) const {
     const double hip_speed = max_joint_step[Index(Joint::kLHipYawPitch)] / params.cycle_time;
@@ -267,6 +277,7 @@ struct WalkingEngine::Impl {
       pitch = orientation.pitch;
     }
     const engine::MeasuredCom measured = engine::MeasureCom(model, sensors.q, roll, pitch);
+    debug.feet_measured = measured.X_LR;
     const bool measurement_ok = !(sensors.faults & (kFaultJointPosition | kFaultImu));
 
     if (!initialized) {
@@ -294,7 +305,7 @@ struct WalkingEngine::Impl {
       ph.t += dt;
       if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
         const double overshoot = ph.t - ph.t_e;
-        X_WQ = Compose(X_WQ, queue.slot[0].feet.next_step);
+        X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
         engine::ShiftQueue(&queue);
         queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
         ++phase_id;

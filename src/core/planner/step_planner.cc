@@ -36,10 +36,16 @@ Pose2 RemainingTarget(const RequestState& request, const Pose2& X_WQ) {
   return Compose(Inverse(X_WQ), request.X_WG);
 }
 
-bool TargetReached(const PlannerParams& params, const Pose2& X_QG) {
-  return std::hypot(X_QG.x, X_QG.y) <= params.target_tolerance_xy &&
-         std::abs(X_QG.theta) <= params.target_tolerance_theta;
+// Within the target tolerances, scaled by `scale`.
+bool TargetReached(const PlannerParams& params, const Pose2& X_QG, double scale = 1.0) {
+  return std::hypot(X_QG.x, X_QG.y) <= scale * params.target_tolerance_xy &&
+         std::abs(X_QG.theta) <= scale * params.target_tolerance_theta;
 }
+
+// A standing robot starts towards its target only beyond this multiple of the tolerances: the
+// measured steps (observer.measured_odometry) leave it a little off where it stopped, and it
+// should not shuffle for that [-].
+constexpr double kRestartToleranceScale = 2.0;
 
 }  // namespace
 
@@ -80,7 +86,7 @@ bool WantsToWalk(const PlannerParams& params, const RequestState& request, const
     case WalkRequest::Mode::kSpeed:
       return true;  // a zero speed walks in place
     case WalkRequest::Mode::kTarget:
-      return !TargetReached(params, RemainingTarget(request, X_WR));
+      return !TargetReached(params, RemainingTarget(request, X_WR), kRestartToleranceScale);
     case WalkRequest::Mode::kSteps:
       return request.next_step < request.num_steps;
     case WalkRequest::Mode::kStand:

@@ -41,8 +41,8 @@ struct RequestState {
 /// current walking frame X_WR, when it differs from the latched one (or `id` changed).
 void LatchRequest(const WalkRequest& request, const Pose2& X_WR, RequestState* state);
 
-/// True if the request asks the robot to walk: any speed request (zero speed walks in place), an
-/// unreached target, remaining steps.
+/// True if the request asks a standing robot to walk: any speed request (zero speed walks in
+/// place), a target beyond twice the target tolerances (a walk stops within them), remaining steps.
 bool WantsToWalk(const PlannerParams& params, const RequestState& request, const Pose2& X_WR);
 
 /// What the planner needs to know about the phase it plans for.

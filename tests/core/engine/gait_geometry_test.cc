@@ -75,6 +75,50 @@ GTEST_TEST(GaitGeometryTest, FeetAreContinuousAcrossSupportChangesWithTurning) {
   }
 }
 
+// The measured step inverts the foot placement: the soles where a phase ends give back its step.
+GTEST_TEST(GaitGeometryTest, MeasuredStepInvertsTheFootPlacement) {
+  Walk w;
+  for (SupportLeg support : {SupportLeg::kLeft, SupportLeg::kRight}) {
+    for (int n = 0; n < 100; ++n) {
+      const Pose2 next_step = w.RandomStep();
+      const PhaseFeet f{support, true, w.RandomStep(), next_step, 0.02, 0.0, Pose2{}, TurnWindow{}};
+      const FeetPoses end = CalcFeetPoses(w.params, f, 1.0);
+      const Pose2 X_LR = Compose(Inverse(ToPose2(end.left)), ToPose2(end.right));
+      ExpectPoseNear(CalcMeasuredStep(w.params, support, X_LR), next_step, 1e-12, "step");
+    }
+  }
+  // standing side by side at the nominal width is a zero step
+  const Params params;
+  const Pose2 X_LR = Compose(Inverse(SupportSolePose(params, SupportLeg::kLeft)),
+                             SupportSolePose(params, SupportLeg::kRight));
+  ExpectPoseNear(CalcMeasuredStep(params, SupportLeg::kLeft, X_LR), Pose2{}, 1e-15, "zero");
+  ExpectPoseNear(CalcMeasuredStep(params, SupportLeg::kRight, X_LR), Pose2{}, 1e-15, "zero");
+}
+
+// The odometry takes the measured translation with the commanded rotation, and the commanded step
+// where the measurement is implausible.
+GTEST_TEST(GaitGeometryTest, OdometryStepTakesTheMeasuredTranslation) {
+  const Params params;
+  const SupportLeg support = SupportLeg::kLeft;
+  const Pose2 commanded{0.05, 0.01, 0.2};
+  // the soles where a step of `s` puts them (the right lands, the left supported)
+  const auto soles = [&](const Pose2& s) {
+    return Compose(Inverse(SupportSolePose(params, support)),
+                   Compose(s, SupportSolePose(params, OtherLeg(support))));
+  };
+  const Pose2 longer{0.056, 0.008, 0.17};  // servo lag: longer, and the sole turned less
+  ExpectPoseNear(CalcOdometryStep(params, support, commanded, soles(longer)),
+                 {longer.x, longer.y, commanded.theta}, 1e-12, "measured");
+  ExpectPoseNear(CalcOdometryStep(params, support, commanded, soles(commanded)), commanded, 1e-12,
+                 "as commanded");
+  for (const Pose2& off :
+       {Pose2{0.031, 0.0, 0.0}, Pose2{0.0, -0.031, 0.0}, Pose2{0.0, 0.0, 0.21}}) {
+    const Pose2 wrong{commanded.x + off.x, commanded.y + off.y, commanded.theta + off.theta};
+    ExpectPoseNear(CalcOdometryStep(params, support, commanded, soles(wrong)), commanded, 0.0,
+                   "implausible");
+  }
+}
+
 // Q(start) has the orientation of the previous end frame, and its origin is where the effective
 // step says: the frames of successive phases connect by a translation.
 GTEST_TEST(GaitGeometryTest, EffectiveStepConnectsEndAndStartFrames) {

@@ -64,6 +64,37 @@ GTEST_TEST(SenseTest, ZeroPoseCoMHeightAboveTheSole) {
   EXPECT_NEAR(m.p_SC[0].y() - m.p_SC[1].y(), -0.1, 1e-12);  // soles 100 mm apart
 }
 
+// The measured step between the soles: in the zero pose the right sole is 100 mm to the right of
+// the left; with both soles level (the torso upright) it is the right sole's position in the left
+// sole's frame, wherever the legs place the feet.
+GTEST_TEST(SenseTest, MeasuredFeetAreTheRightSoleInTheLeftSolesFrame) {
+  const MeasuredCom zero = MeasureCom(Model(), JointArray{}, 0.0, 0.0);
+  EXPECT_NEAR(zero.X_LR.x, 0.0, 1e-12);
+  EXPECT_NEAR(zero.X_LR.y, -0.1, 1e-12);
+  EXPECT_NEAR(zero.X_LR.theta, 0.0, 1e-12);
+
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> pitch(-0.4, 0.4);
+  for (int n = 0; n < 100; ++n) {
+    // hip and ankle pitch cancel: each sole stays level, placed forward or back
+    JointArray q{};
+    const double hl = pitch(rng), hr = pitch(rng);
+    q[Index(Joint::kLHipPitch)] = hl;
+    q[Index(Joint::kLAnklePitch)] = -hl;
+    q[Index(Joint::kRHipPitch)] = hr;
+    q[Index(Joint::kRAnklePitch)] = -hr;
+    body::LinkPoses poses;
+    body::CalcLinkPoses(Model(), q, &poses);
+    const Eigen::Isometry3d X_TL = body::CalcSolePose(Model(), poses, body::Side::kLeft);
+    const Eigen::Isometry3d X_TR = body::CalcSolePose(Model(), poses, body::Side::kRight);
+    const Eigen::Isometry3d X_LR = X_TL.inverse() * X_TR;
+    const MeasuredCom m = MeasureCom(Model(), q, 0.0, 0.0);
+    EXPECT_NEAR(m.X_LR.x, X_LR.translation().x(), 1e-12) << n;
+    EXPECT_NEAR(m.X_LR.y, X_LR.translation().y(), 1e-12) << n;
+    EXPECT_NEAR(m.X_LR.theta, 0.0, 1e-12) << n;
+  }
+}
+
 GTEST_TEST(SenseTest, InvalidJointTakesTheFallbackAndIsReported) {
   SensorFrame f;
   f.time = 1.012;

@@ -447,7 +447,8 @@ constexpr double kResidual = 1e-6;
 // step; the final odometry is their composition. A turning step is shorter (planner.
 // duration_per_step_turn): its turn is kept small enough that the step after it stays in the cap.
 GTEST_TEST(WalkingEngineTest, OdometryOfAStepListIsTheCompositionOfItsSteps) {
-  const Params params;
+  Params params;
+  params.observer.measured_odometry = false;  // the commanded steps (measured ones: below)
   EchoLoop loop(params);
   for (int k = 0; k < 100; ++k) loop.Step(Stand());
   // the left foot swings first (no sideways motion in step 0), so left-moving steps are even
@@ -481,12 +482,50 @@ GTEST_TEST(WalkingEngineTest, OdometryOfAStepListIsTheCompositionOfItsSteps) {
   EXPECT_EQ(loop.out().odometry.theta, odometry.theta);
 }
 
+// observer.measured_odometry: the odometry takes the steps measured between the soles. In the echo
+// the robot is its targets one cycle late; with the sensor delay set to that cycle the measurement
+// at each support change sees the feet where the commanded step put them, so the odometry is the
+// list's composition up to the IK's and the CoM placement's residuals, and the rotation exactly.
+// With a calibration offset in a knee (the measured joint differs from the real one by 0.05 rad)
+// the measured steps differ from the commanded ones, and the odometry follows the measurement.
+GTEST_TEST(WalkingEngineTest, MeasuredOdometryFollowsTheSolesWhereTheyWereMeasured) {
+  const std::vector<Pose2> list = {{0.005, 0.0, 0.0}, {0.01, 0.0, 0.0}, {0.015, 0.02, 0.1},
+                                   {0.02, 0.0, 0.0},  {0.02, 0.0, 0.1}, {0.02, -0.03, -0.2},
+                                   {0.015, 0.0, 0.0}, {0.01, 0.0, 0.0}, {0.005, 0.0, 0.0}};
+  Params params;
+  params.observer.delay = params.cycle_time;
+  ASSERT_TRUE(params.observer.measured_odometry);
+  const Pose2 requested = ComposeAll(list);
+  {
+    EchoLoop loop(params);
+    for (int k = 0; k < 100; ++k) loop.Step(Stand());
+    WalkAndStand(&loop, StepList(list), 1000);
+    ASSERT_EQ(loop.out().state, WalkState::kStanding);
+    const Pose2 odometry = loop.out().odometry;
+    EXPECT_NEAR(odometry.x, requested.x, 1e-3);
+    EXPECT_NEAR(odometry.y, requested.y, 1e-3);
+    EXPECT_NEAR(odometry.theta, requested.theta, kRounding);
+  }
+  {
+    EchoLoop loop(params);
+    loop.offset()[Index(Joint::kLKneePitch)] = 0.05;
+    for (int k = 0; k < 100; ++k) loop.Step(Stand());
+    const PhaseLog log = WalkAndStand(&loop, StepList(list), 1000);
+    ASSERT_EQ(loop.out().state, WalkState::kStanding);
+    const Pose2 odometry = loop.out().odometry;
+    const Pose2 commanded = ComposeAll(log.steps);
+    EXPECT_GT(std::hypot(odometry.x - commanded.x, odometry.y - commanded.y), 2e-3);
+    EXPECT_NEAR(odometry.theta, commanded.theta, kRounding);
+  }
+}
+
 // A list the engine cannot take as it stands: steps too long to reach from rest within the r_x
 // cap, and sideways/turning steps on the foot that is not due (the engine inserts a zero step).
 // The odometry is still exactly the composition of what was executed, and sideways motion and
 // rotation are taken as asked, in order.
 GTEST_TEST(WalkingEngineTest, OdometryFollowsTheExecutedStepsWhereTheListIsAdapted) {
-  const Params params;
+  Params params;
+  params.observer.measured_odometry = false;
   EchoLoop loop(params);
   for (int k = 0; k < 100; ++k) loop.Step(Stand());
   const std::vector<Pose2> list = {{0.03, 0.0, 0.0},    {0.04, 0.02, 0.15}, {0.04, 0.0, 0.0},
@@ -519,7 +558,9 @@ GTEST_TEST(WalkingEngineTest, OdometryFollowsTheExecutedStepsWhereTheListIsAdapt
 // Mode kTarget: 1.5 m ahead, 0.5 m left, turned by 1 rad. The engine walks there, stops within the
 // planner's tolerances (planner.target_tolerance_xy, _theta) and stands.
 GTEST_TEST(WalkingEngineTest, TargetModeReachesTheTargetAndStands) {
-  const Params params;
+  Params params;
+  params.observer.delay =
+      params.cycle_time;  // the echo's lag: the measured steps are the real ones
   EchoLoop loop(params);
   for (int k = 0; k < 100; ++k) loop.Step(Stand());
   const Pose2 target{1.5, 0.5, 1.0};

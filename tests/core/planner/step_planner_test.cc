@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace lipmwalk::planner {
 namespace {
@@ -229,6 +231,25 @@ GTEST_TEST(StepPlannerTest, TargetIsReachedWithoutOvershootAndStops) {
   EXPECT_LE(std::hypot(X_QG.x, X_QG.y), w.params.target_tolerance_xy + 1e-9);
   EXPECT_LE(std::abs(X_QG.theta), w.params.target_tolerance_theta + 1e-9);
   EXPECT_NEAR(w.request.X_WG.x, 1.5, 1e-12);  // latched once, at the start pose
+}
+
+// A walk stops within the tolerances; a standing robot starts again only beyond twice them.
+GTEST_TEST(StepPlannerTest, StandingRobotRestartsOnlyBeyondTwiceTheTolerance) {
+  PlannerParams params;
+  RequestState s;
+  WalkRequest r;
+  r.mode = WalkRequest::Mode::kTarget;
+  const double tol = params.target_tolerance_xy, tol_theta = params.target_tolerance_theta;
+  for (const auto& [target, walks] :
+       std::vector<std::pair<Pose2, bool>>{{{1.5 * tol, 0.0, 0.0}, false},
+                                           {{0.0, -1.9 * tol, 1.9 * tol_theta}, false},
+                                           {{2.1 * tol, 0.0, 0.0}, true},
+                                           {{0.0, 0.0, -2.1 * tol_theta}, true}}) {
+    r.target = target;
+    ++r.id;
+    LatchRequest(r, Pose2{}, &s);
+    EXPECT_EQ(WantsToWalk(params, s, Pose2{}), walks) << target.x << " " << target.y;
+  }
 }
 
 GTEST_TEST(StepPlannerTest, ChangedTargetIsLatchedRelativeToTheCurrentPose) {
