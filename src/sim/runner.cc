@@ -107,6 +107,9 @@ std::string CsvHeader() {
                         "feet_measured_x",
                         "feet_measured_y",
                         "feet_measured_theta",
+                        "gyro_x",
+                        "gyro_y",
+                        "gyro_z",
                         "faults"}) {
     h.Add(std::string(c));
   }
@@ -345,7 +348,10 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
                        out.debug.next_step.theta,
                        out.debug.feet_measured.x,
                        out.debug.feet_measured.y,
-                       out.debug.feet_measured.theta}) {
+                       out.debug.feet_measured.theta,
+                       frame.gyroscope[0],
+                       frame.gyroscope[1],
+                       frame.gyroscope[2]}) {
         row.Add(v);
       }
       row.Add(static_cast<int>(out.debug.faults));
