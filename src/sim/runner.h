@@ -8,6 +8,10 @@
 //   com_expected_x/_y, com_measured_x/_y: MotionOutput::debug of cycle k (engine frame Q);
 //   support_leg (0 both, 1 left, 2 right), walk_state; odom_x odom_y odom_theta (MotionOutput);
 //   fsr_left_kg fsr_right_kg: sums of the measured FSRs the controller got;
+//   com_target_x/_y, com_estimated_x/_y, phase: MotionOutput (debug); gt_left_sole_x/_y/_z,
+//   gt_right_sole_x/_y/_z: the true soles in the start frame; pendulum_t, pendulum_t_e, pivot_x/_y,
+//   next_step_x/_y/_theta, feet_measured_x/_y/_theta (the right sole in the left sole's frame, from
+//   the measured joints): debug; gyro_x/_y/_z: the gyro of the frame the controller got; faults;
 //   target_<Joint> (25, LoLA order): the controller's output of cycle k;
 //   meas_<Joint> (25): the joint angles of the frame the controller got at cycle k (delayed, with
 //   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k.
