@@ -36,16 +36,16 @@ struct WalkDebug {
   std::array<double, 2> com_estimated{};  ///< Kalman estimate (eq. 14)
   /// The innovation the filters used: measured minus expected, less the bias estimate, clipped
   std::array<double, 2> com_innovation{};
-  std::array<double, 2> com_target{};  ///< CoM commanded to the joints (40 ms ahead, eq. 21)
-  std::array<double, 2> pivot{};       ///< pendulum origin r in Q
-  std::array<double, 2> x0{};          ///< pendulum x0 (CoM relative to r at t = 0)
-  std::array<double, 2> xd0{};         ///< pendulum velocity at t = 0
-  double t = 0.0;                      ///< phase time of the in-sync pendulum [s]
-  double t_b = 0.0;                    ///< phase begin [s] (< 0)
-  double t_e = 0.0;                    ///< phase end [s] (> 0)
-  Pose2 step;                          ///< s: step that led into this phase
-  Pose2 next_step;                     ///< s̄: step planned for the next phase
-  Pose2 feet_measured;  ///< the right sole in the left sole's ground frame, from measured joints
+  std::array<double, 2> com_target{};     ///< CoM commanded to the joints (40 ms ahead, eq. 21)
+  std::array<double, 2> pivot{};          ///< pendulum origin r in Q
+  std::array<double, 2> x0{};             ///< pendulum x0 (CoM relative to r at t = 0)
+  std::array<double, 2> xd0{};            ///< pendulum velocity at t = 0
+  double t = 0.0;                         ///< phase time of the in-sync pendulum [s]
+  double t_b = 0.0;                       ///< phase begin [s] (< 0)
+  double t_e = 0.0;                       ///< phase end [s] (> 0)
+  Pose2 step;                             ///< s: step that led into this phase
+  Pose2 next_step;                        ///< s̄: step planned for the next phase
+  Pose2 feet_measured;                    ///< right sole in the left sole's frame (measured)
   std::uint32_t faults = kFaultNone;      ///< SensorFault bits of this cycle
   std::uint32_t fault_count = 0;          ///< cycles with any fault since construction
   std::uint32_t planning_failures = 0;    ///< step plans or corrections that found no solution
