@@ -64,26 +64,58 @@ bool InputValid(const SagittalPivotInput& in) {
   return finite && in.k > 0.0 && in.k_next > 0.0 && in.r_min <= in.r_max;  // false for NaN caps
 }
 
-// The capped solution: r fixed, the rows give the pendulums and the achieved step.
-SagittalPivot SolveWithPivot(const System9& sys, double r) {
-  SagittalPivot out;
-  Eigen::Vector4d w;
-  // det = −cosh(k̄ t̄_b) det Φ(k, t) != 0: never singular
-  if (!SolveFor(sys, {kX0, kXd0, kXd0Next, kStep}, kR, r, &w)) {
-    out.status = SagittalPivotStatus::kSingular;
-    return out;
+using Unknowns = Eigen::Matrix<double, 5, 1>;  // w, indexed by Column
+
+// Solves the rows for the four unknowns other than `fixed`, which is `value`.
+bool SolveAllBut(const System9& sys, int fixed, double value, Unknowns* w) {
+  std::array<int, 4> columns{};
+  int n = 0;
+  for (int c = 0; c < 5; ++c) {
+    if (c != fixed) columns[n++] = c;
   }
+  Eigen::Vector4d v;
+  if (!SolveFor(sys, columns, fixed, value, &v)) return false;
+  for (int j = 0; j < 4; ++j) (*w)[columns[j]] = v[j];
+  (*w)[fixed] = value;
+  return true;
+}
+
+SagittalPivot FromUnknowns(const Unknowns& w) {
+  SagittalPivot out;
   out.status = SagittalPivotStatus::kOk;
-  out.r = r;
-  out.x0 = w[0];
-  out.xd0 = w[1];
-  out.xd0_next = w[2];
-  out.s_next = w[3];
+  out.r = w[kR];
+  out.x0 = w[kX0];
+  out.xd0 = w[kXd0];
+  out.xd0_next = w[kXd0Next];
+  out.s_next = w[kStep];
   return out;
 }
 
 void SetEndVelocity(const SagittalPivotInput& in, SagittalPivot* out) {
   out->v_end = CalcLipmState(in.k, out->x0, out->xd0, in.t_e).xd;
+}
+
+// System (9) with the unknown `fixed` given as `value`; where the r it gives breaks the cap, r is
+// clamped and the rows give the rest (the achieved step, or the velocity left at t_e).
+SagittalPivot SolveCapped(const SagittalPivotInput& in, int fixed, double value) {
+  SagittalPivot out;
+  if (!InputValid(in)) return out;
+  const System9 sys = BuildSystem9(in);
+  Unknowns w;
+  if (!SolveAllBut(sys, fixed, value, &w)) {
+    out.status = SagittalPivotStatus::kSingular;
+    return out;
+  }
+  const bool capped = w[kR] < in.r_min || w[kR] > in.r_max;
+  // with r fixed, det = −cosh(k̄ t̄_b) det Φ(k, t) != 0: never singular
+  if (capped && !SolveAllBut(sys, kR, std::clamp(w[kR], in.r_min, in.r_max), &w)) {
+    out.status = SagittalPivotStatus::kSingular;
+    return out;
+  }
+  out = FromUnknowns(w);
+  out.capped = capped;
+  SetEndVelocity(in, &out);
+  return out;
 }
 
 }  // namespace
@@ -101,55 +133,14 @@ const char* StatusName(SagittalPivotStatus status) noexcept {
 }
 
 SagittalPivot SolveSagittalPivot(const SagittalPivotInput& in) noexcept {
-  SagittalPivot out;
-  if (!InputValid(in)) return out;
-  const System9 sys = BuildSystem9(in);
-  // unconstrained: the step is given, solve for (r, x0, ẋ0, x̄̇0)
-  Eigen::Vector4d w;
-  if (!SolveFor(sys, {kR, kX0, kXd0, kXd0Next}, kStep, in.s_next, &w)) {
-    out.status = SagittalPivotStatus::kSingular;
-    return out;
-  }
-  if (w[0] < in.r_min || w[0] > in.r_max) {
-    // the cap binds: clamp r, recompute the step that keeps the motion continuous
-    out = SolveWithPivot(sys, std::clamp(w[0], in.r_min, in.r_max));
-    out.capped = out.status == SagittalPivotStatus::kOk;
-  } else {
-    out.status = SagittalPivotStatus::kOk;
-    out.r = w[0];
-    out.x0 = w[1];
-    out.xd0 = w[2];
-    out.xd0_next = w[3];
-    out.s_next = in.s_next;
-  }
-  if (out.status == SagittalPivotStatus::kOk) SetEndVelocity(in, &out);
-  return out;
+  // the step is given: solve for (r, x0, ẋ0, x̄̇0)
+  return SolveCapped(in, kStep, in.s_next);
 }
 
 SagittalPivot SolveSagittalPivotToRest(const SagittalPivotInput& in) noexcept {
-  SagittalPivot out;
-  if (!InputValid(in)) return out;
-  const System9 sys = BuildSystem9(in);
-  // at rest after the change: (x̄̇0)_x = 0, solve for (r, x0, ẋ0, s̄)
-  Eigen::Vector4d w;
-  if (!SolveFor(sys, {kR, kX0, kXd0, kStep}, kXd0Next, 0.0, &w)) {
-    out.status = SagittalPivotStatus::kSingular;
-    return out;
-  }
-  if (w[0] < in.r_min || w[0] > in.r_max) {
-    // the cap binds: the CoM keeps some velocity at t_e
-    out = SolveWithPivot(sys, std::clamp(w[0], in.r_min, in.r_max));
-    out.capped = out.status == SagittalPivotStatus::kOk;
-  } else {
-    out.status = SagittalPivotStatus::kOk;
-    out.r = w[0];
-    out.x0 = w[1];
-    out.xd0 = w[2];
-    out.xd0_next = 0.0;
-    out.s_next = w[3];
-  }
-  if (out.status == SagittalPivotStatus::kOk) SetEndVelocity(in, &out);
-  return out;
+  // at rest after the change: (x̄̇0)_x = 0, solve for (r, x0, ẋ0, s̄); capped, the CoM keeps some
+  // velocity at t_e
+  return SolveCapped(in, kXd0Next, 0.0);
 }
 
 }  // namespace lipmwalk::pendulum
