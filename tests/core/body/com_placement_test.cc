@@ -2,39 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <random>
 
+#include "common/alloc_counter.h"  // counts this program's heap allocations
 #include "core/body/kinematics.h"
-
-// Counts heap allocations while g_counting is set, to show that the placement does not allocate.
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-int* volatile g_probe = nullptr;  // escapes, so the probe allocation cannot be elided
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (g_counting) ++g_allocations;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace lipmwalk::body {
 namespace {
+
+int* volatile g_probe = nullptr;  // escapes, so the probe allocation cannot be elided
 
 const BodyModel& Model() {
   static const BodyModel model = MakeBodyModel();
@@ -215,8 +193,7 @@ GTEST_TEST(ComPlacementTest, PlacementDoesNotAllocate) {
   Eigen::Vector3d target(0.0, 0.02, 0.26);
   Eigen::Vector3d p_FT = ColdStartTorsoPosition(Model(), target, R_FT);
   int converged = 0;
-  g_allocations = 0;
-  g_counting = true;
+  const long before = lipmwalk::testing::AllocationCount();
   for (int i = 0; i < 1000; ++i) {
     target.y() = 0.02 * std::sin(0.01 * i);
     converged += PlaceCom(Model(), X_FL, X_FR, target, R_FT, 0.5, &p_FT, &q).converged;
@@ -224,14 +201,12 @@ GTEST_TEST(ComPlacementTest, PlacementDoesNotAllocate) {
     CalcLinkPoses(Model(), q, &poses);
     target.z() += 1e-12 * CalcCenterOfMass(Model(), poses).z();
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(lipmwalk::testing::AllocationCount() - before, 0);
   EXPECT_EQ(converged, 1000);
   // the counter does see a heap allocation
-  g_counting = true;
+  const long before_probe = lipmwalk::testing::AllocationCount();
   g_probe = new int(3);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 1);
+  EXPECT_EQ(lipmwalk::testing::AllocationCount() - before_probe, 1);
   delete g_probe;
 }
 

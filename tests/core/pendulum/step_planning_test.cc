@@ -4,31 +4,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 
 #include "closed_form_timing.h"
+#include "common/alloc_counter.h"  // counts this program's heap allocations
 #include "core/pendulum/lipm.h"
 #include "core/pendulum/pendulum_refit.h"
-
-// Heap allocations are counted while g_count_allocations is set (see NoHeapAllocation).
-namespace {
-bool g_count_allocations = false;
-long g_allocations = 0;
-void* CountedAlloc(std::size_t size) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-void* operator new(std::size_t size) { return CountedAlloc(size); }
-void* operator new[](std::size_t size) { return CountedAlloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace lipmwalk::pendulum {
 namespace {
@@ -484,8 +466,7 @@ GTEST_TEST(StepPlanningTest, NoHeapAllocation) {
   request.s = {0.04, 0.0};
   request.next_support = SupportLeg::kRight;
   double checksum = 0.0;
-  g_allocations = 0;
-  g_count_allocations = true;
+  const long before = lipmwalk::testing::AllocationCount();
   StepPlan plan = PlanStep(params, phase, request);
   for (int cycle = 0; cycle < 1000; ++cycle) {
     const ComState target = PredictCom(plan.current, plan.next, 0.04);
@@ -501,8 +482,7 @@ GTEST_TEST(StepPlanningTest, NoHeapAllocation) {
       plan.current = current;
     }
   }
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(lipmwalk::testing::AllocationCount() - before, 0);
   EXPECT_EQ(plan.status, StepPlanStatus::kOk);
   EXPECT_TRUE(std::isfinite(checksum));
 }
