@@ -94,28 +94,9 @@ void BM_SolveLegIkBothLegs(benchmark::State& state) {
 }
 BENCHMARK(BM_SolveLegIkBothLegs);
 
-// CoM placement from the zero-pose guess (no previous solution).
-void BM_PlaceComColdStart(benchmark::State& state) {
-  const WalkSamples& s = Samples();
-  const Eigen::Matrix3d R_FT = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).matrix();
-  JointArray q = ArmsDown();
-  int i = 0, iterations = 0, calls = 0;
-  for (auto _ : state) {
-    const int k = i++ & 63;
-    Eigen::Vector3d p_FT = ColdStartTorsoPosition(Model(), s.p_FC[k], R_FT);
-    const ComPlacementResult r =
-        PlaceCom(Model(), s.X_FL[k], s.X_FR[k], s.p_FC[k], R_FT, 1.0, &p_FT, &q);
-    iterations += r.iterations;
-    ++calls;
-    benchmark::DoNotOptimize(p_FT);
-  }
-  state.counters["iterations"] = static_cast<double>(iterations) / calls;
-}
-BENCHMARK(BM_PlaceComColdStart);
-
-// CoM placement warm-started from the previous cycle's solution, as in the walk: consecutive
-// samples of the step cycle.
-void BM_PlaceComWarmStart(benchmark::State& state) {
+// CoM placement over the step cycle's samples; `cold`: each from the zero-pose guess (no previous
+// solution), else warm-started from the previous cycle's solution, as in the walk.
+void RunPlaceCom(benchmark::State& state, bool cold) {
   const WalkSamples& s = Samples();
   const Eigen::Matrix3d R_FT = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).matrix();
   JointArray q = ArmsDown();
@@ -123,6 +104,7 @@ void BM_PlaceComWarmStart(benchmark::State& state) {
   int i = 0, iterations = 0, calls = 0;
   for (auto _ : state) {
     const int k = i++ & 63;
+    if (cold) p_FT = ColdStartTorsoPosition(Model(), s.p_FC[k], R_FT);
     const ComPlacementResult r =
         PlaceCom(Model(), s.X_FL[k], s.X_FR[k], s.p_FC[k], R_FT, 1.0, &p_FT, &q);
     iterations += r.iterations;
@@ -131,6 +113,9 @@ void BM_PlaceComWarmStart(benchmark::State& state) {
   }
   state.counters["iterations"] = static_cast<double>(iterations) / calls;
 }
+void BM_PlaceComColdStart(benchmark::State& state) { RunPlaceCom(state, true); }
+BENCHMARK(BM_PlaceComColdStart);
+void BM_PlaceComWarmStart(benchmark::State& state) { RunPlaceCom(state, false); }
 BENCHMARK(BM_PlaceComWarmStart);
 
 }  // namespace

@@ -46,11 +46,9 @@ void BM_PlanStepWalking(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanStepWalking);
 
-// From stand: the cap binds and Algorithm 1 needs more iterations (start pendulum != next).
-void BM_PlanStepFromStart(benchmark::State& state) {
-  const PendulumParams params;
-  const PendulumPhase phase = MakeStartPhase(params, SupportLeg::kLeft);
-  const StepPlanRequest request = NextRequest(phase, 0.05, 0.0);
+// Plans the same step over and over; reports Algorithm 1's iterations.
+void RunPlanStep(benchmark::State& state, const PendulumParams& params, const PendulumPhase& phase,
+                 const StepPlanRequest& request) {
   int iterations = 0;
   for (auto _ : state) {
     StepPlan plan = PlanStep(params, phase, request);
@@ -58,6 +56,14 @@ void BM_PlanStepFromStart(benchmark::State& state) {
     benchmark::DoNotOptimize(plan);
   }
   state.counters["alg1_iterations"] = iterations;
+}
+
+// From stand: the cap binds and Algorithm 1 needs more iterations (start pendulum != next).
+void BM_PlanStepFromStart(benchmark::State& state) {
+  const PendulumParams params;
+  const PendulumPhase phase = MakeStartPhase(params, SupportLeg::kLeft);
+  const StepPlanRequest request = NextRequest(phase, 0.05, 0.0);
+  RunPlanStep(state, params, phase, request);
 }
 BENCHMARK(BM_PlanStepFromStart);
 
@@ -70,13 +76,7 @@ void BM_PlanStepWorstCase(benchmark::State& state) {
   params.height_y = 0.32;
   const PendulumPhase phase = MakeStartPhase(start_params, SupportLeg::kLeft);
   const StepPlanRequest request = NextRequest(phase, 0.05, 0.0);
-  int iterations = 0;
-  for (auto _ : state) {
-    StepPlan plan = PlanStep(params, phase, request);
-    iterations = plan.timing.iterations;
-    benchmark::DoNotOptimize(plan);
-  }
-  state.counters["alg1_iterations"] = iterations;
+  RunPlanStep(state, params, phase, request);
 }
 BENCHMARK(BM_PlanStepWorstCase);
 
