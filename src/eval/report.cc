@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sim/json.h"
+
 namespace lipmwalk::eval {
 namespace {
 
@@ -73,25 +75,6 @@ class Json {
  private:
   explicit Json(Kind kind) : kind_(kind) {}
 
-  static std::string Quote(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-      if (c == '"' || c == '\\') {
-        out += '\\';
-        out += c;
-      } else if (c == '\n') {
-        out += "\\n";
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-        out += buf;
-      } else {
-        out += c;
-      }
-    }
-    return out + "\"";
-  }
-
   bool Flat() const {
     for (const auto& m : members_) {
       if (m.second.kind_ == Kind::kObject || m.second.kind_ == Kind::kArray) {
@@ -119,7 +102,7 @@ class Json {
         *out += int_ != 0 ? "true" : "false";
         return;
       case Kind::kString:
-        *out += Quote(string_);
+        *out += sim::JsonQuote(string_);
         return;
       case Kind::kObject:
       case Kind::kArray:
@@ -138,7 +121,7 @@ class Json {
     *out += open;
     for (std::size_t i = 0; i < members_.size(); ++i) {
       *out += inline_ ? (i == 0 ? "" : " ") : "\n" + pad;
-      if (object) *out += Quote(members_[i].first) + ": ";
+      if (object) *out += sim::JsonQuote(members_[i].first) + ": ";
       members_[i].second.Write(out, indent + 2);
       if (i + 1 < members_.size()) *out += ",";
     }

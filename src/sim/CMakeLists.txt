@@ -6,6 +6,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_library(lipmwalk_sim STATIC
   controller_factory.cc
   engine_controller.cc
+  json.cc
   mjcf.cc
   mujoco_model.cc
   runner.cc

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "sim/json.h"
 #include "sim/sensors.h"
 
 namespace lipmwalk::sim {
@@ -119,23 +120,6 @@ std::string CsvHeader() {
   return h.Finish();
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string JsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
   if (std::abs(v) < 5e-7) v = 0.0;
@@ -156,11 +140,11 @@ std::string FormatSummaryJson(const Scenario& s, const RunResult& r, bool write_
   const auto field = [&](const char* key, const std::string& value, bool last = false) {
     j += "  \"" + std::string(key) + "\": " + value + (last ? "\n" : ",\n");
   };
-  field("scenario", JsonString(s.path));
-  field("robot", JsonString(s.robot));
-  field("controller", JsonString(s.controller));
+  field("scenario", JsonQuote(s.path));
+  field("robot", JsonQuote(s.robot));
+  field("controller", JsonQuote(s.controller));
   field("seed", std::to_string(s.seed));
-  field("noise", JsonString(s.noise_name));
+  field("noise", JsonQuote(s.noise_name));
   field("closed_loop", s.closed_loop ? "true" : "false");
   field("cycle_s", JsonNumber(s.cycle_s));
   field("physics_dt_s", JsonNumber(s.physics_dt_s));
