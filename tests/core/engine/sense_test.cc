@@ -64,13 +64,13 @@ GTEST_TEST(SenseTest, ZeroPoseCoMHeightAboveTheSole) {
   EXPECT_NEAR(m.p_SC[0].y() - m.p_SC[1].y(), -0.1, 1e-12);  // soles 100 mm apart
 }
 
-// The measured step between the soles: in the zero pose the right sole is 100 mm to the right of
-// the left; with both soles level (the torso upright) it is the right sole's position in the left
+// The measured step between the soles: in the zero pose the right sole is the hip distance to the
+// right of the left; with both soles level (the torso upright) it is the right sole's position in the left
 // sole's frame, wherever the legs place the feet.
 GTEST_TEST(SenseTest, MeasuredFeetAreTheRightSoleInTheLeftSolesFrame) {
   const MeasuredCom zero = MeasureCom(Model(), JointArray{}, 0.0, 0.0);
   EXPECT_NEAR(zero.X_LR.x, 0.0, 1e-12);
-  EXPECT_NEAR(zero.X_LR.y, -0.1, 1e-12);
+  EXPECT_NEAR(zero.X_LR.y, -2.0 * Model().leg.hip_offset_y, 1e-12);
   EXPECT_NEAR(zero.X_LR.theta, 0.0, 1e-12);
 
   std::mt19937_64 rng(3);
