@@ -36,6 +36,7 @@
 
 #include "core/body/nao_data.h"
 #include "lipmwalk/walk_request.h"
+#include "sim/robot_variation.h"
 #include "sim/sensors.h"
 #include "sim/simulator.h"
 
@@ -69,6 +70,7 @@ struct Scenario {
   YAML::Node params;  ///< the `params` node as written (a map; null if absent)
   std::vector<ScenarioCommand> commands;
   std::vector<Push> pushes;
+  RobotVariation variation;  ///< `robot_variation` (robot_variation.h); nominal if absent
 };
 
 /// Reads and validates a scenario file. @throws ScenarioError (file, line, key in the message).

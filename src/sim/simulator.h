@@ -31,6 +31,7 @@
 #include "sim/delay_line.h"
 #include "sim/mjcf.h"
 #include "sim/mujoco_model.h"
+#include "sim/robot_variation.h"
 #include "sim/sensors.h"
 #include "sim/servo.h"
 
@@ -67,6 +68,9 @@ struct SimOptions {
   SensorNoise noise;  ///< NoNoise() by default
   LatencyOptions latency;
   std::uint64_t seed = 1;  ///< seeds the sensor noise and biases
+  /// How this simulated robot differs from the body data and the nominal servo (never shown to
+  /// the engine); RobotVariation{} is the nominal robot.
+  RobotVariation variation;
 };
 
 /// The true state at the current time, for logs and checks (never shown to a controller).
