@@ -9,6 +9,7 @@ add_library(lipmwalk_sim STATIC
   json.cc
   mjcf.cc
   mujoco_model.cc
+  robot_variation.cc
   runner.cc
   scenario.cc
   sensors.cc

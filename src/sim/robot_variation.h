@@ -54,13 +54,13 @@ class RobotVariationError : public std::runtime_error {
 };
 
 struct RobotVariation {
-  std::array<double, body::kNumLinks> link_mass_scale;      ///< [-], 1 = nominal
+  std::array<double, body::kNumLinks> link_mass_scale;          ///< [-], 1 = nominal
   std::array<body::Vec3, body::kNumLinks> link_com_offset_m{};  ///< link frame [m]
-  LolaJointArray joint_offset_rad{};                         ///< [rad]
-  LolaJointArray backlash_rad{};                             ///< dead band width [rad], >= 0
-  LolaJointArray servo_strength_scale;                       ///< [-], > 0
-  LolaJointArray joint_friction_scale;                       ///< [-], >= 0
-  LolaJointArray armature_scale;                             ///< [-], >= 0
+  LolaJointArray joint_offset_rad{};                            ///< [rad]
+  LolaJointArray backlash_rad{};                                ///< dead band width [rad], >= 0
+  LolaJointArray servo_strength_scale;                          ///< [-], > 0
+  LolaJointArray joint_friction_scale;                          ///< [-], >= 0
+  LolaJointArray armature_scale;                                ///< [-], >= 0
   /// Foot-floor Coulomb friction [-]; NaN: ModelOptions::friction.
   double floor_friction = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 2> imu_angle_bias_rad{};  ///< IMU mount tilt, roll and pitch [rad]
@@ -84,10 +84,13 @@ struct RobotVariation {
 body::RobotData ApplyToBodyData(const body::RobotData& nominal, const RobotVariation& v);
 
 /// Reads a `robot_variation` map (as in a scenario file). `file` names the file in messages;
-/// `profile_dir` is where `profile: NAME` is looked up (NAME.yaml). @throws RobotVariationError
-/// naming the file, the line and column, and the key.
+/// `profile_dir` is where `profile: NAME` is looked up (NAME.yaml; a value ending in `.yaml` is a
+/// file path instead, relative to `file`'s directory); `key_prefix` is the map's key in messages
+/// ("robot_variation" in a scenario). @throws RobotVariationError naming the file, the line and
+/// column, and the key.
 RobotVariation ReadRobotVariation(const YAML::Node& node, const std::string& file,
-                                  const std::string& profile_dir);
+                                  const std::string& profile_dir,
+                                  const std::string& key_prefix = "");
 
 /// Reads a profile file (the same fields; no `profile` key inside). @throws RobotVariationError.
 RobotVariation LoadRobotVariationFile(const std::string& path, const std::string& profile_dir);
@@ -96,7 +99,7 @@ RobotVariation LoadRobotVariationFile(const std::string& path, const std::string
 std::string DefaultProfileDir();
 
 /// A reproducible random robot: every field drawn from the documented distributions
-/// (doc/simulator.md), each spread (standard deviation or half-width) times `spread`.
+/// (doc/robot_variation.md), each spread (standard deviation or half-width) times `spread`.
 RobotVariation DrawRandomVariation(std::uint64_t seed, double spread);
 
 /// The variation as YAML (the `robot_variation` map, every non-nominal field), readable by
