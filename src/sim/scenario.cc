@@ -130,7 +130,8 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
   if (!root.IsMap()) r.Fail(root, "", "a scenario is a map of keys");
   r.CheckKeys(root, "",
               {"robot", "controller", "cycle_s", "physics_dt_s", "duration_s", "seed", "noise",
-               "closed_loop", "latency", "stop_on_fall", "params", "commands", "pushes"});
+               "closed_loop", "latency", "stop_on_fall", "params", "commands", "pushes",
+               "robot_variation"});
   if (root["robot"]) s.robot = r.OneOf(root["robot"], "robot", {"nao_v6", "nao_v5"});
   s.version = s.robot == "nao_v5" ? body::RobotVersion::kV5 : body::RobotVersion::kV6;
   if (root["controller"])
@@ -193,6 +194,13 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
                                   s.physics_dt_s));
     }
   }
+  if (const YAML::Node v = root["robot_variation"]) {
+    try {
+      s.variation = ReadRobotVariation(v, name, DefaultProfileDir(), "robot_variation");
+    } catch (const RobotVariationError& e) {
+      throw ScenarioError(e.what());  // the same file:line:column: key: what
+    }
+  }
   return s;
 }
 
@@ -240,6 +248,7 @@ SimOptions MakeSimOptions(const Scenario& scenario) {
   o.noise = scenario.noise;
   o.latency = scenario.latency;
   o.seed = scenario.seed;
+  o.variation = scenario.variation;
   return o;
 }
 

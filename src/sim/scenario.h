@@ -18,6 +18,10 @@
 //     - {t: 12.0, mode: steps, steps: [[0.05, 0, 0], [0.05, 0, 0]]}  # [x, y, theta] per step
 //   pushes:                 # force impulse / duration at the torso CoM, world axes
 //     - {t: 5.0, impulse_Ns: [0.0, 1.5, 0.0], duration_s: 0.1}
+//   robot_variation:        # the simulated robot only, never the engine (robot_variation.h)
+//     profile: worn         # config/robot_variations/worn.yaml (or a path ending in .yaml)
+//     random: {seed: 7, spread: 1.0}
+//     link_mass_scale: {Torso: 1.1}   # ... every field of RobotVariation; nominal if absent
 //
 // Noise fields (SensorNoise, SI): quantize_joints, joint_std, gyro_std, gyro_bias_std, accel_std,
 // accel_bias_std, angle_std, angle_bias_std, fsr_std.
