@@ -1,5 +1,6 @@
 #include "sim/sensors.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -113,6 +114,37 @@ SensorFrame ReadTrueSensors(const body::RobotData& data, const mjData* d, const 
     }
   }
   return f;
+}
+
+void AddEncoderOffsets(const LolaJointArray& offset_rad, SensorFrame* frame) {
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    if (j == Index(Joint::kLHand) || j == Index(Joint::kRHand)) continue;
+    frame->joint_position[j] += offset_rad[j];
+  }
+}
+
+Eigen::Matrix3d ImuMountRotation(const std::array<double, 2>& roll_pitch_rad) {
+  return (Eigen::AngleAxisd(roll_pitch_rad[1], Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll_pitch_rad[0], Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+void TiltImu(const std::array<double, 2>& roll_pitch_rad, SensorFrame* frame) {
+  if (roll_pitch_rad[0] == 0.0 && roll_pitch_rad[1] == 0.0) return;
+  const Eigen::Matrix3d R_TI = ImuMountRotation(roll_pitch_rad);
+  const Eigen::Vector3d a_I =
+      R_TI.transpose() *
+      Eigen::Vector3d(frame->accelerometer[0], frame->accelerometer[1], frame->accelerometer[2]);
+  const Eigen::Vector3d w_I =
+      R_TI.transpose() *
+      Eigen::Vector3d(frame->gyroscope[0], frame->gyroscope[1], frame->gyroscope[2]);
+  // the torso's attitude without its yaw (TorsoAngles ignores the yaw), then the mount
+  const Eigen::Matrix3d R_WT = ImuMountRotation(frame->torso_angles);
+  frame->torso_angles = TorsoAngles(R_WT * R_TI);
+  for (int k = 0; k < 3; ++k) {
+    frame->accelerometer[k] = a_I[k];
+    frame->gyroscope[k] = w_I[k];
+  }
 }
 
 SensorNoiseModel::SensorNoiseModel(const SensorNoise& noise, std::uint64_t seed)

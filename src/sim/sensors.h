@@ -92,6 +92,20 @@ SensorFrame ReadTrueSensors(const body::RobotData& data, const mjData* d, const 
                             const std::array<double, 3>& accelerometer,
                             const std::array<FootContact, 2>& feet);
 
+/// The encoders of a miscalibrated robot (RobotVariation::joint_offset_rad): each joint reads
+/// q_true + offset (the hands, which have no encoder, are left alone). LHipYawPitch is the one
+/// motor of both HipYawPitch joints: its encoder is the left one.
+void AddEncoderOffsets(const LolaJointArray& offset_rad, SensorFrame* frame);
+
+/// The rotation of an IMU mounted tilted by (roll, pitch) in the torso: R_TI = R_y(pitch)
+/// R_x(roll), the convention of TorsoAngles, so that an upright torso reads exactly (roll, pitch).
+Eigen::Matrix3d ImuMountRotation(const std::array<double, 2>& roll_pitch_rad);
+
+/// An IMU mounted tilted (RobotVariation::imu_angle_bias_rad): the accelerometer and the gyro
+/// measure in the tilted frame I (a_I = R_TI^T a_T, w_I = R_TI^T w_T), and the torso angles are
+/// those of I relative to gravity. `frame` holds the true torso-frame values on entry.
+void TiltImu(const std::array<double, 2>& roll_pitch_rad, SensorFrame* frame);
+
 /// Adds seeded noise and bias to true sensor values. The biases are drawn in the constructor; each
 /// Corrupt() draws the per-reading noise in a fixed order, so a seed fixes the whole sequence.
 class SensorNoiseModel {

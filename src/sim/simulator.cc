@@ -25,6 +25,23 @@ int StepsPerCycle(const SimOptions& o) {
   return static_cast<int>(n);
 }
 
+/// The model options of the varied robot: the foot-floor friction (every geom carries the value;
+/// MuJoCo takes the larger of the two geoms').
+ModelOptions VariedModelOptions(const SimOptions& o) {
+  ModelOptions m = o.model;
+  if (!std::isnan(o.variation.floor_friction)) m.friction = o.variation.floor_friction;
+  return m;
+}
+
+/// extra_latency_s in whole physics steps.
+int ExtraLatencySteps(const SimOptions& o) {
+  const double s = o.variation.extra_latency_s;
+  if (!(s >= 0.0) || !std::isfinite(s)) {
+    throw std::invalid_argument("Simulator: variation.extra_latency_s must be >= 0");
+  }
+  return static_cast<int>(std::lround(s / o.model.timestep));
+}
+
 }  // namespace
 
 LatencyOptions DefaultLatency(double cycle_s) {
@@ -37,15 +54,16 @@ LatencyOptions DefaultLatency(double cycle_s) {
 
 Simulator::Simulator(const SimOptions& options)
     : options_(options),
-      data_(body::NaoData(options.version)),
-      m_(LoadModelFromString(GenerateNaoMjcf(data_, options.model))),
+      data_(ApplyToBodyData(body::NaoData(options.version), options.variation)),
+      m_(LoadModelFromString(GenerateNaoMjcf(data_, VariedModelOptions(options)))),
       d_(mj_makeData(m_.get())),
       ix_(BuildModelIndex(m_.get())),
       gains_(ComputeServoGains(data_, options.model, options.servo)),
       steps_per_cycle_(StepsPerCycle(options)),
       noise_(options.noise, options.seed),
       actuator_line_(options.latency.actuator_frames, Command{}),
-      sensor_line_(options.latency.sensor_frames, SensorFrame{}) {
+      sensor_line_(options.latency.sensor_frames, SensorFrame{}),
+      extra_line_(ExtraLatencySteps(options), Command{}) {
   if (options.latency.actuator_frames < 0 || options.latency.sensor_frames < 0) {
     throw std::invalid_argument("Simulator: latency frames must be >= 0");
   }
@@ -90,13 +108,16 @@ void Simulator::Reset(const JointArray& q, const LolaJointArray& stiffness) {
   for (int j = 0; j < kNumLolaJoints; ++j) applied_.target[j] = q[j];
   applied_.stiffness = stiffness;
   actuator_line_.Fill(applied_);
+  extra_line_.Fill(applied_);
   frame_ = Measure();
   sensor_line_.Fill(frame_);
 }
 
 void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffness) {
-  applied_ = actuator_line_.Push(Command{target, stiffness});
+  const Command cycle_command = actuator_line_.Push(Command{target, stiffness});
   for (int i = 0; i < steps_per_cycle_; ++i) {
+    // variation.extra_latency_s: the command reaches the servos this many physics steps later
+    applied_ = extra_line_.Push(cycle_command);
     // invariant: mj_step1 has run for the current state (kinematics, contacts, pos/vel sensors)
     ApplyServoTorques();
     ApplyPushes();
@@ -141,7 +162,10 @@ void Simulator::ApplyPushes() {
 SensorFrame Simulator::Measure() {
   const std::array<double, 2> hands = {applied_.target[Index(Joint::kLHand)],
                                        applied_.target[Index(Joint::kRHand)]};
-  const SensorFrame truth = ReadTrueSensors(data_, d_.get(), ix_, hands, accelerometer_, feet_);
+  SensorFrame truth = ReadTrueSensors(data_, d_.get(), ix_, hands, accelerometer_, feet_);
+  // the robot's own imperfect sensors: encoder calibration offsets and the IMU's mounting tilt
+  AddEncoderOffsets(options_.variation.joint_offset_rad, &truth);
+  TiltImu(options_.variation.imu_angle_bias_rad, &truth);
   SensorFrame measured = noise_.Corrupt(truth);
   measured.time = d_->time;
 
@@ -159,8 +183,7 @@ SensorFrame Simulator::Measure() {
     truth_.foot_force[side] = feet_[side].force_n;
     const int b = ix_.foot_body[side];
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->xmat + 9 * b);
-    truth_.p_WS[side] = Eigen::Vector3d(d_->xpos + 3 * b) -
-                        R.col(2) * data_.sole.foot_height;
+    truth_.p_WS[side] = Eigen::Vector3d(d_->xpos + 3 * b) - R.col(2) * data_.sole.foot_height;
   }
   return measured;
 }

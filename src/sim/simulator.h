@@ -88,8 +88,9 @@ struct GroundTruth {
 
 class Simulator {
  public:
-  /// Builds the model from NaoData(options.version). @throws std::exception on a bad option or if
-  /// MuJoCo does not compile the model.
+  /// Builds the model from ApplyToBodyData(NaoData(options.version), options.variation) (the
+  /// varied robot; robot_data() is that body data) with the variation's floor friction.
+  /// @throws std::exception on a bad option or if MuJoCo does not compile the model.
   explicit Simulator(const SimOptions& options);
 
   /// Restarts at t = 0 with the robot at rest in posture q: torso upright, heading 0, above the
@@ -108,12 +109,14 @@ class Simulator {
   void SetPushes(const std::vector<Push>& pushes) { pushes_ = pushes; }
 
   const GroundTruth& ground_truth() const { return truth_; }
-  /// The command the servos are executing now (after the actuator delay).
+  /// The command the servos are executing now (after the actuator delay and the variation's
+  /// extra_latency_s).
   const LolaJointArray& applied_target() const { return applied_.target; }
   double time() const { return d_->time; }
   long physics_steps() const { return physics_steps_; }
   int steps_per_cycle() const { return steps_per_cycle_; }
   const SimOptions& options() const { return options_; }
+  /// The simulated (varied) robot's body data; never the engine's model.
   const body::RobotData& robot_data() const { return data_; }
   const mjModel* model() const { return m_.get(); }
   const mjData* data() const { return d_.get(); }
@@ -134,7 +137,7 @@ class Simulator {
   SensorFrame Measure();
 
   SimOptions options_;
-  const body::RobotData& data_;
+  body::RobotData data_;  ///< the varied robot (ApplyToBodyData)
   MjModelPtr m_;
   MjDataPtr d_;
   ModelIndex ix_;
@@ -143,6 +146,8 @@ class Simulator {
   SensorNoiseModel noise_;
   DelayLine<Command> actuator_line_;
   DelayLine<SensorFrame> sensor_line_;
+  /// variation.extra_latency_s: the cycle's command, delayed by whole physics steps
+  DelayLine<Command> extra_line_;
   Command applied_;
   SensorFrame frame_;
   GroundTruth truth_;
