@@ -2,8 +2,11 @@
 
 #include <stdexcept>
 
+#include "core/body/nao_data.h"
 #include "core/engine/posture.h"
 #include "sim/engine_controller.h"
+#include "sim/mjcf.h"
+#include "sim/mujoco_model.h"
 #include "sim/stand_controller.h"
 
 namespace lipmwalk::sim {
@@ -15,8 +18,16 @@ const std::vector<std::string>& ControllerNames() {
 
 ControllerSetup MakeController(const Scenario& scenario, const Simulator& sim) {
   if (scenario.controller == "stand") {
-    const StandPosture posture =
-        ComputeStandPosture(sim.model(), sim.index(), sim.robot_data(), StandPostureSpec{});
+    // The posture is computed on the nominal robot, as a team computes it from the robot's model:
+    // a varied simulated robot (sim.robot_data()) is never shown to a controller.
+    const body::RobotData& nominal = body::NaoData(sim.options().version);
+    StandPosture posture;
+    if (sim.options().variation.IsNominal()) {
+      posture = ComputeStandPosture(sim.model(), sim.index(), nominal, StandPostureSpec{});
+    } else {
+      const MjModelPtr m = LoadModelFromString(GenerateNaoMjcf(nominal, sim.options().model));
+      posture = ComputeStandPosture(m.get(), BuildModelIndex(m.get()), nominal, StandPostureSpec{});
+    }
     ControllerSetup setup;
     setup.initial_posture = posture.q;
     setup.initial_stiffness = StandStiffness();
@@ -25,6 +36,8 @@ ControllerSetup MakeController(const Scenario& scenario, const Simulator& sim) {
     return setup;
   }
   if (scenario.controller == "walk") {
+    // the engine's model: the parameter files and NaoData(version) inside the engine, never the
+    // simulated robot's (varied) body data
     const Params params = MakeEngineParams(scenario);
     auto controller = std::make_unique<EngineController>(params);
     ControllerSetup setup;

@@ -27,6 +27,7 @@ const std::vector<std::string>& ControllerNames();
 /// StandController holding ComputeStandPosture(StandPostureSpec{}) with StandStiffness(); it
 /// ignores the scenario's `params`.
 /// @throws std::invalid_argument for an unknown name
+/// Neither sees the simulated robot's variation: both start from NaoData(scenario.version).
 ControllerSetup MakeController(const Scenario& scenario, const Simulator& sim);
 
 }  // namespace lipmwalk::sim
