@@ -542,5 +542,147 @@ robot_variation:
             MakeController(varied, sim_v).initial_posture);
 }
 
+// ------------------------------------------------------------------------------------------------
+// The simulator's fields
+
+// A robot standing in the stand posture, no noise, the frame the current state (no latency).
+struct Standing {
+  explicit Standing(const RobotVariation& v) : sim(Options(v)) {
+    const StandPosture p =
+        ComputeStandPosture(nominal.model(), nominal.index(), body::NaoData(), StandPostureSpec{});
+    target = ToLola(p.q);
+    sim.Reset(p.q, StandStiffness());
+  }
+  static SimOptions Options(const RobotVariation& v) {
+    SimOptions o;
+    o.latency = {0, 0};
+    o.variation = v;
+    return o;
+  }
+  void Run(int cycles) {
+    for (int k = 0; k < cycles; ++k) sim.Step(target, StandStiffness());
+  }
+  Simulator nominal{SimOptions{}};  // for the posture only
+  Simulator sim;
+  LolaJointArray target{};
+};
+
+GTEST_TEST(RobotVariationTest, TheEncoderReadsTheTrueAnglePlusItsOffset) {
+  RobotVariation v;
+  v.joint_offset_rad[J(Joint::kLHipRoll)] = 0.026;
+  v.joint_offset_rad[J(Joint::kLHipYawPitch)] = -0.01;  // the one motor of both HipYawPitch
+  v.joint_offset_rad[J(Joint::kRAnklePitch)] = 0.015;
+  Standing s(v);
+  s.Run(20);
+  const SensorFrame& f = s.sim.frame();
+  const JointArray& q = s.sim.ground_truth().q;
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    EXPECT_NEAR(f.joint_position[j], q[j] + v.joint_offset_rad[j], 1e-15) << JointName(Joint(j));
+  }
+  // LHipYawPitch is the left motor's encoder; the right hinge is tied to it, not measured
+  EXPECT_NEAR(f.joint_position[J(Joint::kLHipYawPitch)], q[J(Joint::kLHipYawPitch)] - 0.01, 1e-15);
+}
+
+GTEST_TEST(RobotVariationTest, ATiltedImuShiftsTheStandingRobotsTorsoAnglesByTheTilt) {
+  RobotVariation v;
+  v.imu_angle_bias_rad = {0.01, -0.02};
+  Standing n(RobotVariation{}), t(v);
+  n.Run(100);
+  t.Run(100);
+  // the same physics (the tilt is in the sensor only) ...
+  EXPECT_EQ(n.sim.ground_truth().R_WT, t.sim.ground_truth().R_WT);
+  const SensorFrame &fn = n.sim.frame(), &ft = t.sim.frame();
+  // ... seen through the tilted mount: the angles move by the tilt (to first order; the standing
+  // torso leans by a few mrad) and exactly as R_WT R_TI
+  EXPECT_NEAR(ft.torso_angles[0] - fn.torso_angles[0], 0.01, 1e-4);
+  EXPECT_NEAR(ft.torso_angles[1] - fn.torso_angles[1], -0.02, 1e-4);
+  const std::array<double, 2> expected =
+      TorsoAngles(t.sim.ground_truth().R_WT * ImuMountRotation(v.imu_angle_bias_rad));
+  EXPECT_NEAR(ft.torso_angles[0], expected[0], 1e-12);
+  EXPECT_NEAR(ft.torso_angles[1], expected[1], 1e-12);
+  const Eigen::Matrix3d R_TI = ImuMountRotation(v.imu_angle_bias_rad);
+  const Eigen::Vector3d a_I = R_TI.transpose() * Eigen::Vector3d(fn.accelerometer.data());
+  const Eigen::Vector3d w_I = R_TI.transpose() * Eigen::Vector3d(fn.gyroscope.data());
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(ft.accelerometer[k], a_I[k], 1e-12) << k;
+    EXPECT_NEAR(ft.gyroscope[k], w_I[k], 1e-12) << k;
+  }
+  // the accelerometer sees gravity tilted back by the pitch: x = -g sin(pitch) at rest
+  EXPECT_NEAR(ft.accelerometer[0] - fn.accelerometer[0], -9.81 * std::sin(-0.02), 2e-3);
+}
+
+GTEST_TEST(RobotVariationTest, TheFloorFrictionIsTheFootFloorCoefficient) {
+  SimOptions o;
+  const Simulator nominal(o);
+  o.variation.floor_friction = 0.45;
+  const Simulator varied(o);
+  const ModelIndex& ix = varied.index();
+  for (int g : {ix.floor_geom, ix.sole_geom[0], ix.sole_geom[1]}) {
+    // MuJoCo takes the larger of the two geoms' values: both carry it
+    EXPECT_EQ(varied.model()->geom_friction[3 * g], 0.45) << g;
+    EXPECT_EQ(nominal.model()->geom_friction[3 * g], ModelOptions{}.friction) << g;
+  }
+}
+
+// A heavier torso: the standing robot's FSRs weigh the varied robot, not the nominal one.
+GTEST_TEST(RobotVariationTest, TheFsrsWeighTheVariedRobot) {
+  RobotVariation v;
+  v.link_mass_scale[L(body::Link::kTorso)] = 1.3;
+  Standing s(v);
+  s.Run(150);
+  double total = 0.0;
+  for (double f : s.sim.frame().fsr) total += f;
+  const double m = ApplyToBodyData(body::NaoData(), v).total_mass;
+  EXPECT_GT(m - body::NaoData().total_mass, 0.3);
+  EXPECT_NEAR(total, m, 0.01 * m);
+}
+
+// Per-physics-step joint angles of a fixed-base robot without gravity, at rest in the zero pose
+// (no torque), after a HeadYaw and a knee step at cycle 5; cycle = physics step (2 ms).
+std::vector<std::array<double, 2>> StepResponse(double extra_latency_s) {
+  SimOptions o;
+  o.cycle_s = o.model.timestep;  // one physics step per cycle: the frames resolve every step
+  o.latency = {0, 0};
+  o.model.fixed_base = true;
+  o.model.gravity = false;
+  o.variation.extra_latency_s = extra_latency_s;
+  Simulator sim(o);
+  JointArray zero{};
+  LolaJointArray stiffness;
+  stiffness.fill(1.0);
+  sim.Reset(zero, stiffness);
+  std::vector<std::array<double, 2>> q;
+  for (int k = 0; k < 40; ++k) {
+    LolaJointArray target{};
+    if (k >= 5) {
+      target[J(Joint::kHeadYaw)] = 0.2;
+      target[J(Joint::kLKneePitch)] = 0.3;
+    }
+    sim.Step(target, stiffness);
+    q.push_back(
+        {sim.ground_truth().q[J(Joint::kHeadYaw)], sim.ground_truth().q[J(Joint::kLKneePitch)]});
+  }
+  return q;
+}
+
+GTEST_TEST(RobotVariationTest, ExtraLatencyDelaysTheCommandByWholePhysicsSteps) {
+  const auto nominal = StepResponse(0.0);
+  // the nominal response starts in the cycle of the step
+  EXPECT_EQ(nominal[4][0], 0.0);
+  EXPECT_GT(nominal[5][0], 0.0);
+  // 0.006 s = 3 steps; 0.0041 s rounds to 2 steps, 0.0009 s to 0
+  for (const auto& [latency, steps] :
+       {std::pair{0.006, 3}, std::pair{0.0041, 2}, std::pair{0.0009, 0}}) {
+    const auto delayed = StepResponse(latency);
+    for (int k = 0; k < 40; ++k) {
+      // time invariance from rest: the same motion, `steps` physics steps later
+      const std::array<double, 2> expected =
+          k - steps >= 0 ? nominal[k - steps] : std::array<double, 2>{0.0, 0.0};
+      EXPECT_NEAR(delayed[k][0], expected[0], 1e-12) << latency << " step " << k;
+      EXPECT_NEAR(delayed[k][1], expected[1], 1e-12) << latency << " step " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim

@@ -143,5 +143,54 @@ GTEST_TEST(SensorsTest, AStandingRobotMeasuresGravityItsWeightAndNoRotation) {
   }
 }
 
+// An IMU mounted tilted by (roll, pitch): upright, it reads exactly the tilt; the accelerometer and
+// the gyro are the torso-frame vectors in the tilted frame.
+GTEST_TEST(SensorsTest, ATiltedImuSeesTheTorsoThroughItsMount) {
+  const std::array<double, 2> tilt = {0.02, -0.03};
+  SensorFrame f;
+  f.accelerometer = {0.0, 0.0, 9.81};
+  f.gyroscope = {0.1, 0.0, 0.0};  // rolling about T's x
+  f.torso_angles = {0.0, 0.0};
+  TiltImu(tilt, &f);
+  EXPECT_NEAR(f.torso_angles[0], tilt[0], 1e-15);
+  EXPECT_NEAR(f.torso_angles[1], tilt[1], 1e-15);
+  // gravity's up direction in I = R_y(p) R_x(r) is (-sin p, sin r cos p, cos r cos p)
+  EXPECT_NEAR(f.accelerometer[0], -9.81 * std::sin(tilt[1]), 1e-12);
+  EXPECT_NEAR(f.accelerometer[1], 9.81 * std::sin(tilt[0]) * std::cos(tilt[1]), 1e-12);
+  EXPECT_NEAR(f.accelerometer[2], 9.81 * std::cos(tilt[0]) * std::cos(tilt[1]), 1e-12);
+  // the torso angles stay consistent with the accelerometer's gravity (as the fused angles are)
+  EXPECT_NEAR(f.torso_angles[1],
+              std::atan2(-f.accelerometer[0], std::hypot(f.accelerometer[1], f.accelerometer[2])),
+              1e-12);
+  const Eigen::Vector3d w_I = ImuMountRotation(tilt).transpose() * Eigen::Vector3d(0.1, 0.0, 0.0);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(f.gyroscope[k], w_I[k], 1e-15);
+  EXPECT_NEAR(std::hypot(f.gyroscope[0], std::hypot(f.gyroscope[1], f.gyroscope[2])), 0.1, 1e-15);
+  // a leaning torso: the angles are those of R_WT R_TI
+  SensorFrame g;
+  g.torso_angles = {0.1, 0.2};
+  TiltImu(tilt, &g);
+  const std::array<double, 2> expected =
+      TorsoAngles(ImuMountRotation({0.1, 0.2}) * ImuMountRotation(tilt));
+  EXPECT_NEAR(g.torso_angles[0], expected[0], 1e-15);
+  EXPECT_NEAR(g.torso_angles[1], expected[1], 1e-15);
+  // no tilt: nothing changes
+  SensorFrame h = g;
+  TiltImu({0.0, 0.0}, &h);
+  EXPECT_EQ(h.torso_angles, g.torso_angles);
+  EXPECT_EQ(h.accelerometer, g.accelerometer);
+}
+
+GTEST_TEST(SensorsTest, EncoderOffsetsAddToTheJointsButNotToTheHands) {
+  SensorFrame f;
+  for (int j = 0; j < kNumLolaJoints; ++j) f.joint_position[j] = 0.1 * j;
+  LolaJointArray offset{};
+  for (int j = 0; j < kNumLolaJoints; ++j) offset[j] = 0.001 * (j + 1);
+  AddEncoderOffsets(offset, &f);
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    const bool hand = j == Index(Joint::kLHand) || j == Index(Joint::kRHand);
+    EXPECT_DOUBLE_EQ(f.joint_position[j], 0.1 * j + (hand ? 0.0 : offset[j])) << j;
+  }
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim
