@@ -146,6 +146,7 @@ std::string FormatSummaryJson(const Scenario& s, const RunResult& r, bool write_
   field("seed", std::to_string(s.seed));
   field("noise", JsonQuote(s.noise_name));
   field("closed_loop", s.closed_loop ? "true" : "false");
+  field("robot_variation", JsonQuote(s.variation.name));
   field("cycle_s", JsonNumber(s.cycle_s));
   field("physics_dt_s", JsonNumber(s.physics_dt_s));
   field("latency_frames", "{\"actuator\": " + std::to_string(s.latency.actuator_frames) +

@@ -15,7 +15,8 @@
 //   target_<Joint> (25, LoLA order): the controller's output of cycle k;
 //   meas_<Joint> (25): the joint angles of the frame the controller got at cycle k (delayed, with
 //   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k.
-// summary.json: see RunResult; fixed formatting (%.6f), so that the same scenario and seed give a
+// summary.json: see RunResult (and "robot_variation": RobotVariation::name of the simulated
+// robot, "nominal" by default); fixed formatting (%.6f), so that the same scenario and seed give a
 // byte-identical file once the timing fields are left out (RunOptions::write_timing = false,
 // `--no-timing`): wall-clock timings are never reproducible.
 //

@@ -177,8 +177,9 @@ GTEST_TEST(RunnerTest, SummaryAndLogKeepTheContract) {
   const std::string summary = ReadFile(dir / "summary.json");
   for (const char* key :
        {"\"fell\": false", "\"fall_time_s\": null", "\"duration_s\": ", "\"gt_final_pose\": [",
-        "\"odometry_final_pose\": [", "\"gt_mean_velocity\": [", "\"com_error_y_mm_mean\": ",
-        "\"com_error_y_mm_max\": ", "\"realtime_factor\": ", "\"engine_cycle_us_median\": "}) {
+        "\"odometry_final_pose\": [", "\"gt_mean_velocity\": [",
+        "\"com_error_y_mm_mean\": ", "\"com_error_y_mm_max\": ", "\"realtime_factor\": ",
+        "\"engine_cycle_us_median\": ", "\"robot_variation\": \"nominal\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
   }
   EXPECT_GT(r.realtime_factor, 0.0);
