@@ -16,6 +16,11 @@
 // before LoLA delivers) and N_a = the rest (a command leaves at the end of the cycle and the
 // boards apply it from the next one on). 12 ms -> N_a = 1, N_s = 1 (36 ms, the nearest whole number
 // of cycles to 40 ms); 10 ms -> N_a = 2, N_s = 1 (40 ms).
+//
+// An imperfect robot (SimOptions::variation, robot_variation.h): the MJCF is built from the varied
+// body data and floor friction; extra_latency_s delays the command by that many whole physics
+// steps more (a per-physics-step delay line after the actuator line); Measure adds the encoder
+// offsets and sees the IMU through its tilted mount before the noise.
 #pragma once
 
 #include <mujoco/mujoco.h>
