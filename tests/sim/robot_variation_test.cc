@@ -402,7 +402,9 @@ GTEST_TEST(RobotVariationTest, TheYamlFormRoundTrips) {
     EXPECT_EQ(r.joint_friction_scale, v.joint_friction_scale) << yaml;
     EXPECT_EQ(r.armature_scale, v.armature_scale) << yaml;
     EXPECT_EQ(std::isnan(r.floor_friction), std::isnan(v.floor_friction)) << yaml;
-    if (!std::isnan(v.floor_friction)) EXPECT_EQ(r.floor_friction, v.floor_friction) << yaml;
+    if (!std::isnan(v.floor_friction)) {
+      EXPECT_EQ(r.floor_friction, v.floor_friction) << yaml;
+    }
     EXPECT_EQ(r.imu_angle_bias_rad, v.imu_angle_bias_rad) << yaml;
     EXPECT_EQ(r.extra_latency_s, v.extra_latency_s) << yaml;
     EXPECT_EQ(r.IsNominal(), v.IsNominal()) << yaml;
