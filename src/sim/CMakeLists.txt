@@ -13,6 +13,7 @@ add_library(lipmwalk_sim STATIC
   scenario.cc
   sensors.cc
   servo.cc
+  thermal.cc
   simulator.cc
   stand_controller.cc
   video.cc)

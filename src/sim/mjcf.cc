@@ -101,7 +101,9 @@ class Writer {
         " and sim::ModelOptions (src/sim/mjcf.h). Do not edit: regenerate. -->");
     Line("<compiler angle=\"radian\" autolimits=\"true\" inertiafromgeom=\"false\"/>");
     Line("<option timestep=\"" + Num(o_.timestep) + "\" integrator=\"Euler\"" +
-         (o_.gravity ? "" : " gravity=\"0 0 0\"") + "/>");
+         (o_.gravity ? "" : " gravity=\"0 0 0\"") +
+         (o_.elliptic_cone ? " cone=\"elliptic\" impratio=\"" + Num(o_.impratio) + "\"" : "") +
+         "/>");
     Line("<size nconmax=\"" + std::to_string(o_.nconmax) + "\" njmax=\"" +
          std::to_string(o_.njmax) + "\"/>");
     Line("<visual>");
@@ -112,6 +114,10 @@ class Writer {
     Line("<default>");
     Line("  <geom condim=\"3\" friction=\"" + Num(o_.friction) + " 0.005 0.0001\"/>");
     Line("  <site group=\"3\" size=\"0.005\"/>");
+    // gear friction (frictionloss, damping) and armature are set per joint by the simulator
+    Line("  <joint solimpfriction=\"" + Num(o_.joint_friction_impedance) + " " +
+         Num(o_.joint_friction_impedance) + " 0.001\" solreffriction=\"" +
+         Num(o_.joint_friction_timeconst) + " 1\"/>");
     Line("</default>");
     Assets();
     Line("<worldbody>");

@@ -32,6 +32,23 @@ struct ModelOptions {
   /// of an SPL field lie around 0.6-1.0. MuJoCo uses the larger of the two geoms' values, so the
   /// robot's geoms and the floor carry the same value.
   double friction = 0.7;
+  /// Friction cone of the contacts: elliptic (true) or MuJoCo's default pyramidal one. With the
+  /// pyramidal cone a loaded sole creeps in yaw under walking's small torsional moments (6.1
+  /// deg/s mean at 0.30 m/s, doc/simulator.md "The contact"); the elliptic cone with impratio
+  /// stops it.
+  bool elliptic_cone = true;
+  /// Ratio of the frictional to the normal constraint impedance (MuJoCo impratio; elliptic cone
+  /// only) [-]. 10: friction 10 times harder than the normal direction, so that a sole that does
+  /// not slip does not creep (measured creep in doc/simulator.md); MuJoCo's manual recommends
+  /// larger values against slip with elliptic cones.
+  double impratio = 10.0;
+  /// Softness of the joints' friction-loss constraint (MuJoCo solimpfriction dmin = dmax [-],
+  /// solreffriction time constant [s]): below the breakaway torque a soft friction constraint
+  /// lets a joint creep at about (1 - d) / d * a0 * timeconst * d / 2, a0 the unresisted
+  /// acceleration. d = 0.999 and 4 ms (two physics steps, MuJoCo's lower bound) keep the creep
+  /// below a tenth of an encoder step per second (servo_test).
+  double joint_friction_impedance = 0.999;
+  double joint_friction_timeconst = 0.004;
   /// Gearbox efficiency applied to the joint stall torque (NaoData gives motor value x ratio,
   /// without losses) [-]. 0.7: a multi-stage spur gearbox at about 0.9 per stage over 3-4 stages.
   double gear_efficiency = 0.7;
@@ -53,9 +70,11 @@ struct ModelOptions {
 };
 
 /// Rotor inertia assumed for a motor part of the data table [kg m^2], or a negative value if the
-/// part is unknown. The data has no rotor inertia: these are typical values of coreless DC motors
-/// of the part's diameter (22 mm: 2.5 g cm^2; 16-17 mm: 0.6 g cm^2), not measurements. The joint
-/// armature is this times gear_ratio^2 (reflected rotor inertia).
+/// part is unknown. No datasheet gives the Nao motors' rotor inertia: these are *estimated*
+/// typical values of coreless DC motors of the part's diameter (22 mm: 2.5 g cm^2, range
+/// 1.5-4 g cm^2; 16-17 mm: 0.6 g cm^2, range 0.3-1 g cm^2; data/nao/actuators.md). The joint
+/// armature is this times gear_ratio^2 (the rotor inertia reflected through the gear; the gear
+/// wheels' own inertia is smaller and not counted).
 double AssumedRotorInertia(const char* motor_model);
 
 /// Joint armature = AssumedRotorInertia(motor) * gear_ratio^2 [kg m^2] (0 for an unknown part).

@@ -117,6 +117,7 @@ std::string CsvHeader() {
   for (int j = 0; j < kNumLolaJoints; ++j) h.Add("target_" + std::string(JointName(Joint(j))));
   for (int j = 0; j < kNumLolaJoints; ++j) h.Add("meas_" + std::string(JointName(Joint(j))));
   for (int j = 0; j < kNumJoints; ++j) h.Add("gt_q_" + std::string(JointName(Joint(j))));
+  for (int j = 0; j < kNumLolaJoints; ++j) h.Add("temp_" + std::string(JointName(Joint(j))));
   return h.Finish();
 }
 
@@ -169,6 +170,8 @@ std::string FormatSummaryJson(const Scenario& s, const RunResult& r, bool write_
             ", \"constraint_full\": " + std::to_string(r.constraint_full_warnings) +
             ", \"other\": " + std::to_string(r.other_warnings) + "}");
   field("video_frames", std::to_string(r.video_frames));
+  field("hottest_joint", JsonQuote(r.hottest_joint));
+  field("max_joint_temperature_c", JsonNumber(r.max_joint_temperature_c));
   {
     std::string times = "[";
     for (std::size_t i = 0; i < r.push_times_s.size(); ++i) {
@@ -231,6 +234,15 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   RunResult r;
   r.commanded_from_s = CommandedPartStart(scenario);
+  const auto track_heat = [&r](const LolaJointArray& temperature_c) {
+    for (int j = 0; j < kNumLolaJoints; ++j) {
+      if (r.hottest_joint.empty() || temperature_c[j] > r.max_joint_temperature_c) {
+        r.max_joint_temperature_c = temperature_c[j];
+        r.hottest_joint = JointName(Joint(j));
+      }
+    }
+  };
+  track_heat(sim.joint_temperature_c());
   r.window.from_s = options.window_from_s;
   r.window.to_s = options.window_to_s;
   const bool has_window = std::isfinite(options.window_from_s);
@@ -342,6 +354,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       for (double v : out.joint_target) row.Add(v);
       for (double v : frame.joint_position) row.Add(v);
       for (double v : gt.q) row.Add(v);
+      for (double v : sim.joint_temperature_c()) row.Add(v);
       const std::string& line = row.Finish();
       std::fwrite(line.data(), 1, line.size(), log.get());
     }
@@ -375,6 +388,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     const Pose2 X_WT_before = GroundPose(gt);
     sim.Step(out.joint_target, out.stiffness);
     ++r.cycles;
+    track_heat(sim.joint_temperature_c());
     if (commanded || in_window) {
       const Pose2 d = Compose(Inverse(X_WT_before), GroundPose(sim.ground_truth()));
       if (commanded) {
@@ -414,6 +428,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   r.physics_steps = sim.physics_steps();
   r.gt_final_pose = Compose(X_0W, GroundPose(sim.ground_truth()));
   r.odometry_final_pose = out.odometry;
+  r.final_joint_temperature_c = sim.joint_temperature_c();
   if (commanded_time > 0.0) {
     r.gt_mean_velocity = {displacement.x / commanded_time, displacement.y / commanded_time,
                           displacement.theta / commanded_time};

@@ -14,7 +14,9 @@
 //   the measured joints): debug; gyro_x/_y/_z: the gyro of the frame the controller got; faults;
 //   target_<Joint> (25, LoLA order): the controller's output of cycle k;
 //   meas_<Joint> (25): the joint angles of the frame the controller got at cycle k (delayed, with
-//   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k.
+//   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k;
+//   temp_<Joint> (25, LoLA order): the motors' winding temperatures at t_k [C]
+//   (Simulator::joint_temperature_c, thermal.h).
 // summary.json: see RunResult; fixed formatting (%.6f), so that the same scenario and seed give a
 // byte-identical file once the timing fields are left out (RunOptions::write_timing = false,
 // `--no-timing`): wall-clock timings are never reproducible.
@@ -111,6 +113,11 @@ struct RunResult {
   double physics_steps_per_s = 0.0;     ///< physics steps / wall time of the cycle loop
   double engine_cycle_us_median = 0.0;  ///< median wall time of Controller::Update [us]
   RunWindow window;                     ///< RunOptions::window_from_s; written only when asked
+  /// Motor heat (thermal.h): the joint (LoLA name) whose winding was hottest at any cycle of the
+  /// run, that temperature, and every joint's winding temperature at the end [C].
+  std::string hottest_joint;
+  double max_joint_temperature_c = 0.0;
+  LolaJointArray final_joint_temperature_c{};
 };
 
 /// Runs a scenario to its end (or the fall, with stop_on_fall) and writes the two files (unless

@@ -41,7 +41,8 @@ Simulator::Simulator(const SimOptions& options)
       m_(LoadModelFromString(GenerateNaoMjcf(data_, options.model))),
       d_(mj_makeData(m_.get())),
       ix_(BuildModelIndex(m_.get())),
-      gains_(ComputeServoGains(data_, options.model, options.servo)),
+      servo_(ComputeServoParams(data_, options.model, options.servo, options.variation)),
+      thermal_(ComputeThermalParams(data_, options.servo, options.thermal), options.thermal),
       steps_per_cycle_(StepsPerCycle(options)),
       noise_(options.noise, options.seed),
       actuator_line_(options.latency.actuator_frames, Command{}),
@@ -50,6 +51,21 @@ Simulator::Simulator(const SimOptions& options)
     throw std::invalid_argument("Simulator: latency frames must be >= 0");
   }
   if (d_ == nullptr) throw std::runtime_error("Simulator: mj_makeData failed");
+  // the servo's joint-side properties: gear friction, reflected rotor inertia, torque range
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    const int dof = ix_.dof_adr[j];
+    if (dof < 0) continue;
+    const ServoParams& p = servo_[j];
+    m_->dof_frictionloss[dof] = p.coulomb;
+    m_->dof_damping[dof] = p.viscous;
+    m_->dof_armature[dof] = p.armature;
+    if (p.backlash > 0.0) has_backlash_ = true;
+    const int a = ix_.actuator_id[j];
+    if (a >= 0) {
+      m_->actuator_ctrlrange[2 * a] = -p.tau_stall;
+      m_->actuator_ctrlrange[2 * a + 1] = p.tau_stall;
+    }
+  }
   JointArray zero{};
   Reset(zero, LolaJointArray{});
 }
@@ -81,14 +97,21 @@ void Simulator::Reset(const JointArray& q, const LolaJointArray& stiffness) {
     }
     root[2] -= z_min;
   }
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    motor_[j] = MotorSide{ix_.qpos_adr[j] >= 0 ? d_->qpos[ix_.qpos_adr[j]] : 0.0, 0.0};
+    gear_edge_[j] = 1;
+  }
+  current_a_.fill(0.0);
+  thermal_.Reset();
+  for (int j = 0; j < kNumLolaJoints; ++j) applied_.target[j] = q[j];
+  applied_.stiffness = stiffness;
+  DecideGears();
   mj_forward(m_.get(), d_.get());
   physics_steps_ = 0;
   noise_ = SensorNoiseModel(options_.noise, options_.seed);
   // the state's acceleration-level readings, as after a physics step
   for (int k = 0; k < 3; ++k) accelerometer_[k] = d_->sensordata[ix_.accelerometer_adr + k];
   for (int side = 0; side < 2; ++side) feet_[side] = CalcFootContact(m_.get(), d_.get(), ix_, side);
-  for (int j = 0; j < kNumLolaJoints; ++j) applied_.target[j] = q[j];
-  applied_.stiffness = stiffness;
   actuator_line_.Fill(applied_);
   frame_ = Measure();
   sensor_line_.Fill(frame_);
@@ -96,11 +119,16 @@ void Simulator::Reset(const JointArray& q, const LolaJointArray& stiffness) {
 
 void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffness) {
   applied_ = actuator_line_.Push(Command{target, stiffness});
+  // the new command may engage or free a gear: its armature belongs into this step's mass matrix
+  if (has_backlash_ && DecideGears()) mj_step1(m_.get(), d_.get());
+  current_sq_sum_.fill(0.0);
+  current_abs_sum_.fill(0.0);
   for (int i = 0; i < steps_per_cycle_; ++i) {
     // invariant: mj_step1 has run for the current state (kinematics, contacts, pos/vel sensors)
     ApplyServoTorques();
     ApplyPushes();
     mj_step2(m_.get(), d_.get());
+    FinishServoStep();
     if (i == steps_per_cycle_ - 1) {
       // acceleration-level readings: contact forces and efc rows still belong to this step
       for (int k = 0; k < 3; ++k) accelerometer_[k] = d_->sensordata[ix_.accelerometer_adr + k];
@@ -108,20 +136,78 @@ void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffne
         feet_[side] = CalcFootContact(m_.get(), d_.get(), ix_, side);
       }
     }
+    if (has_backlash_) DecideGears();
     mj_step1(m_.get(), d_.get());
     ++physics_steps_;
   }
+  // motor heat over the cycle; the board derates the next cycle's current limit
+  LolaJointArray current_sq_mean{};
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    current_sq_mean[j] = current_sq_sum_[j] / steps_per_cycle_;
+    current_a_[j] = current_abs_sum_[j] / steps_per_cycle_;
+  }
+  thermal_.Step(current_sq_mean, options_.cycle_s);
   frame_ = sensor_line_.Push(Measure());
   // the frame is stamped when the controller receives it
   frame_.time = d_->time;
 }
 
+bool Simulator::DecideGears() {
+  bool changed = false;
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    const ServoParams& p = servo_[j];
+    if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
+    const double q = d_->qpos[ix_.qpos_adr[j]], qd = d_->qvel[ix_.dof_adr[j]];
+    const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
+    const double tau =
+        ComputeServoTorque(p, applied_.target[j], s, q + p.encoder_offset, motor_[j].speed);
+    gear_edge_[j] = GearEngagedEdge(p, motor_[j], q, qd, tau, m_->opt.timestep);
+    // the rotor's inertia is the joint's only while the gear is engaged
+    const double armature = gear_edge_[j] != 0 ? p.armature : 0.0;
+    mjtNum& dof_armature = m_->dof_armature[ix_.dof_adr[j]];
+    if (dof_armature != armature) {
+      dof_armature = armature;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
 void Simulator::ApplyServoTorques() {
+  const double dt = m_->opt.timestep;
   for (int j = 0; j < kNumLolaJoints; ++j) {
     const int a = ix_.actuator_id[j];
     if (a < 0) continue;
+    const ServoParams& p = servo_[j];
     const double q = d_->qpos[ix_.qpos_adr[j]], qd = d_->qvel[ix_.dof_adr[j]];
-    d_->ctrl[a] = ComputeServoTorque(gains_[j], applied_.target[j], applied_.stiffness[j], q, qd);
+    // the board closes its loop on the encoder (joint side, with its calibration offset) and
+    // limits the current to the commanded stiffness, derated when the motor is hot
+    const double duty = ServoDuty(p, applied_.target[j], q + p.encoder_offset);
+    const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
+    double tau = 0.0;
+    if (p.backlash <= 0.0) {
+      tau = MotorTorque(p, duty, s, qd);
+      d_->ctrl[a] = tau;
+    } else if (gear_edge_[j] != 0) {
+      tau = MotorTorque(p, duty, s, motor_[j].speed);
+      d_->ctrl[a] = tau;
+    } else {
+      // inside the dead band: the motor turns its rotor alone
+      tau = StepFreeMotor(p, duty, s, dt, &motor_[j]);
+      d_->ctrl[a] = 0.0;
+    }
+    const double i = std::abs(tau) * p.amps_per_nm;
+    current_abs_sum_[j] += i;
+    current_sq_sum_[j] += i * i;
+  }
+}
+
+void Simulator::FinishServoStep() {
+  if (!has_backlash_) return;
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    const ServoParams& p = servo_[j];
+    if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
+    FollowJoint(p, gear_edge_[j], d_->qpos[ix_.qpos_adr[j]], d_->qvel[ix_.dof_adr[j]], &motor_[j]);
   }
 }
 
@@ -159,8 +245,7 @@ SensorFrame Simulator::Measure() {
     truth_.foot_force[side] = feet_[side].force_n;
     const int b = ix_.foot_body[side];
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->xmat + 9 * b);
-    truth_.p_WS[side] = Eigen::Vector3d(d_->xpos + 3 * b) -
-                        R.col(2) * data_.sole.foot_height;
+    truth_.p_WS[side] = Eigen::Vector3d(d_->xpos + 3 * b) - R.col(2) * data_.sole.foot_height;
   }
   return measured;
 }

@@ -34,6 +34,7 @@
 #include "sim/robot_variation.h"
 #include "sim/sensors.h"
 #include "sim/servo.h"
+#include "sim/thermal.h"
 
 namespace lipmwalk::sim {
 
@@ -65,7 +66,8 @@ struct SimOptions {
   double cycle_s = 0.012;  ///< engine cycle [s]; a whole multiple of model.timestep
   ModelOptions model;
   ServoOptions servo;
-  SensorNoise noise;  ///< NoNoise() by default
+  ThermalOptions thermal;  ///< motor heat (thermal.h): ambient and initial temperature
+  SensorNoise noise;       ///< NoNoise() by default
   LatencyOptions latency;
   std::uint64_t seed = 1;  ///< seeds the sensor noise and biases
   /// How this simulated robot differs from the body data and the nominal servo (never shown to
@@ -118,7 +120,20 @@ class Simulator {
   const mjModel* model() const { return m_.get(); }
   const mjData* data() const { return d_.get(); }
   const ModelIndex& index() const { return ix_; }
-  const std::array<ServoGains, kNumJoints>& servo_gains() const { return gains_; }
+  /// The servo of every joint, the variation included (servo.h).
+  const std::array<ServoParams, kNumJoints>& servo_params() const { return servo_; }
+  /// Motor winding temperature [C], LoLA order (thermal.h; ambient for the hands, which have no
+  /// simulated motor), as LoLA's Temperature.
+  const LolaJointArray& joint_temperature_c() const { return thermal_.winding_c(); }
+  /// Winding current [A], absolute, mean over the last cycle, as LoLA's Current.
+  const LolaJointArray& joint_current_a() const { return current_a_; }
+  /// The motor board's temperature status per joint (0 regular .. 3 off; thermal.h), as LoLA's
+  /// Status.
+  const std::array<int, kNumLolaJoints>& joint_temperature_status() const {
+    return thermal_.status();
+  }
+  /// The thermal model (for tests and tools).
+  const ThermalModel& thermal() const { return thermal_; }
   /// Occurrences of each MuJoCo warning (mjWARN_*) since the last Reset.
   int warning_count(int warning) const { return d_->warning[warning].number; }
 
@@ -128,7 +143,13 @@ class Simulator {
     LolaJointArray stiffness{};
   };
 
+  /// Sets each geared joint's engagement for the coming physics step, and its armature (which
+  /// mj_step1 puts into the mass matrix); returns whether an armature changed.
+  bool DecideGears();
+  /// The servo torques of one physics step (free motors advance inside their dead band).
   void ApplyServoTorques();
+  /// After the physics step: motor sides follow their joints; copper loss accumulates.
+  void FinishServoStep();
   void ApplyPushes();
   /// Measures the current state (updates the ground truth) and returns the noisy frame.
   SensorFrame Measure();
@@ -138,7 +159,14 @@ class Simulator {
   MjModelPtr m_;
   MjDataPtr d_;
   ModelIndex ix_;
-  std::array<ServoGains, kNumJoints> gains_{};
+  std::array<ServoParams, kNumJoints> servo_{};
+  bool has_backlash_ = false;
+  std::array<MotorSide, kNumLolaJoints> motor_{};
+  std::array<int, kNumLolaJoints> gear_edge_{};          ///< GearEngagedEdge for the coming step
+  LolaJointArray motor_torque_{};                        ///< the motors' torque this step [N m]
+  LolaJointArray current_sq_sum_{}, current_abs_sum_{};  ///< over the cycle's steps
+  LolaJointArray current_a_{};
+  ThermalModel thermal_;
   int steps_per_cycle_ = 0;
   SensorNoiseModel noise_;
   DelayLine<Command> actuator_line_;
