@@ -4,7 +4,7 @@
 # within config/default/walk.yaml's speed limits and its 0.12 m/s^2 centripetal limit). Walking
 # about 85 % of the time. The runs are at 0.25 m/s and the turns after them at 0.8 rad/s: a run
 # at 0.30 (or 0.28) m/s followed by turning on the spot at 1.2 rad/s fell in the closed loop
-# (t = 137.7 s), with the servo before issue 10 as with the new one (doc/simulator.md).
+# (t = 137.5 s; 137.7 s with the servo before issue 10; doc/simulator.md).
 # Closed loop with the default noise, as on the field. Used for the motor heat (doc/simulator.md,
 # "Motor heat"): `lipmwalk-sim scenarios/game_half.yaml --out DIR`; too long for `make test`.
 robot: nao_v6
