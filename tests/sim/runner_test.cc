@@ -177,21 +177,41 @@ GTEST_TEST(RunnerTest, SummaryAndLogKeepTheContract) {
   const std::string summary = ReadFile(dir / "summary.json");
   for (const char* key :
        {"\"fell\": false", "\"fall_time_s\": null", "\"duration_s\": ", "\"gt_final_pose\": [",
-        "\"odometry_final_pose\": [", "\"gt_mean_velocity\": [", "\"com_error_y_mm_mean\": ",
-        "\"com_error_y_mm_max\": ", "\"realtime_factor\": ", "\"engine_cycle_us_median\": "}) {
+        "\"odometry_final_pose\": [", "\"gt_mean_velocity\": [",
+        "\"com_error_y_mm_mean\": ", "\"com_error_y_mm_max\": ", "\"realtime_factor\": ",
+        "\"engine_cycle_us_median\": ", "\"hottest_joint\": \"", "\"max_joint_temperature_c\": "}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
   }
+  // motor heat: the hottest joint's temperature is the maximum over the run and the joints, at
+  // least every joint's final temperature, and the motors warm from the 25 C ambient
+  double final_max = 0.0;
+  for (double t : r.final_joint_temperature_c) final_max = std::max(final_max, t);
+  EXPECT_GE(r.max_joint_temperature_c, final_max);
+  EXPECT_GT(r.max_joint_temperature_c, ThermalOptions{}.ambient_c);
+  Joint hottest;
+  EXPECT_TRUE(JointFromName(r.hottest_joint.c_str(), &hottest)) << r.hottest_joint;
   EXPECT_GT(r.realtime_factor, 0.0);
   EXPECT_GE(r.duration_s, 2.0);
   // one row per engine cycle, joints by name, time in cycle steps
   const Log log(dir / "log.csv");
   EXPECT_EQ(log.rows.size(), static_cast<std::size_t>(r.cycles));
   EXPECT_EQ(r.cycles, 167);  // ceil(2 / 0.012)
-  for (const char* col :
-       {"time", "gt_x", "gt_yaw", "gt_com_z", "com_expected_y", "com_measured_y", "support_leg",
-        "target_LHipYawPitch", "meas_RAnkleRoll", "gt_q_RHipYawPitch"}) {
+  for (const char* col : {"time", "gt_x", "gt_yaw", "gt_com_z", "com_expected_y", "com_measured_y",
+                          "support_leg", "target_LHipYawPitch", "meas_RAnkleRoll",
+                          "gt_q_RHipYawPitch", "temp_LKneePitch", "temp_RHand"}) {
     EXPECT_FALSE(log.Column(col).empty()) << col;
   }
+  // the log's temperatures are the run's: their maximum is the summary's
+  double log_max = 0.0;
+  for (int j = 0; j < kNumLolaJoints; ++j) {
+    for (double t : log.Column("temp_" + std::string(JointName(Joint(j))))) {
+      log_max = std::max(log_max, t);
+    }
+  }
+  // the log row of cycle k holds the temperatures at t_k; the summary also sees the state after
+  // the last cycle, which can be warmer
+  EXPECT_LE(log_max, r.max_joint_temperature_c);
+  EXPECT_NEAR(log_max, r.max_joint_temperature_c, 0.1);
   const std::vector<double> t = log.Column("time");
   for (std::size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], 0.012 * k, 1e-6);
   // standing: the start frame is the torso's ground projection, the robot stays there
