@@ -33,14 +33,14 @@ struct ModelOptions {
   /// robot's geoms and the floor carry the same value.
   double friction = 0.7;
   /// Friction cone of the contacts: elliptic (true) or MuJoCo's default pyramidal one. With the
-  /// pyramidal cone a loaded sole creeps in yaw under walking's small torsional moments (6.1
-  /// deg/s mean at 0.30 m/s, doc/simulator.md "The contact"); the elliptic cone with impratio
-  /// stops it.
+  /// pyramidal cone a loaded sole creeps in yaw under walking's small torsional moments (mean
+  /// |yaw rate| 6.5 deg/s at 0.30 m/s) and slides sideways; the elliptic cone with impratio 10
+  /// cuts the yaw creep to 2.6 deg/s (doc/simulator.md "The contact", contact_test).
   bool elliptic_cone = true;
   /// Ratio of the frictional to the normal constraint impedance (MuJoCo impratio; elliptic cone
-  /// only) [-]. 10: friction 10 times harder than the normal direction, so that a sole that does
-  /// not slip does not creep (measured creep in doc/simulator.md); MuJoCo's manual recommends
-  /// larger values against slip with elliptic cones.
+  /// only) [-]. 10: friction 10 times harder than the normal direction; MuJoCo's manual
+  /// recommends values above 1 against slip with elliptic cones. 30 and 100 lower the creep by at
+  /// most 0.15 deg/s more (measured): what remains is not the cone's softness.
   double impratio = 10.0;
   /// Softness of the joints' friction-loss constraint (MuJoCo solimpfriction dmin = dmax [-],
   /// solreffriction time constant [s]): below the breakaway torque a soft friction constraint
