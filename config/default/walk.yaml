@@ -38,6 +38,7 @@ swing:
 
 body_motion:
   torso_roll_per_com_offset: 6.0  # [rad/m] torso roll per metre of lateral CoM offset from the feet's middle
+  max_torso_roll: 0.08            # [rad] ... clipped to this: the lagging roll joints leave the swing sole up at the support change beyond it (doc/engine.md)
   arm_swing_per_step: 5.0         # [rad/m] shoulder pitch swing per metre of step x
   com_lift: 0.0                   # [m] CoM raised at mid-phase relative to the support change
 

@@ -68,6 +68,11 @@ struct BodyMotionParams {
   /// Torso roll per metre of lateral CoM offset from the middle between the feet, making the
   /// lateral CoM shift easier (paper section 4) [rad/m]. Positive rolls towards the support leg.
   double torso_roll_per_com_offset = 6.0;
+  /// Largest |torso roll| [rad]: the roll joints lag their targets by 36-60 ms, and a larger roll
+  /// swing (sideways steps widen the soles' middle, up to 0.2 rad at 6 rad/m) returns so fast
+  /// before the support change that the swing sole is still 1-5 cm up when the phase ends
+  /// (doc/engine.md, "On the realistic simulator"). 0.08 rad is what the forward walk uses.
+  double max_torso_roll = 0.08;
   double arm_swing_per_step = 5.0;  ///< shoulder pitch swing per metre of step x [rad/m]
   double com_lift = 0.0;            ///< CoM raised at mid-phase relative to the support change [m]
 };
@@ -205,6 +210,7 @@ void VisitParams(P& p, Visitor&& visit) {
   auto& bm = p.body_motion;
   visit("body_motion.torso_roll_per_com_offset", bm.torso_roll_per_com_offset,
         ParamRange{-10.0, 10.0}, "rad/m");
+  visit("body_motion.max_torso_roll", bm.max_torso_roll, ParamRange{0.0, 0.5}, "rad");
   visit("body_motion.arm_swing_per_step", bm.arm_swing_per_step, ParamRange{-10.0, 10.0}, "rad/m");
   visit("body_motion.com_lift", bm.com_lift, ParamRange{-0.01, 0.01}, "m");
 

@@ -1,6 +1,7 @@
 #include "core/engine/posture.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 namespace lipmwalk::engine {
 
@@ -20,7 +21,8 @@ Eigen::Isometry3d ToIsometry(const SolePose& pose) {
 
 double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target) {
   const double offset = target.p_FC.y() - 0.5 * (target.left.y + target.right.y);
-  return -params.torso_roll_per_com_offset * offset;
+  return std::clamp(-params.torso_roll_per_com_offset * offset, -params.max_torso_roll,
+                    params.max_torso_roll);
 }
 
 void SetArmsAndHead(const StanceParams& stance, double arm_swing, JointArray* q) {

@@ -33,7 +33,7 @@ Eigen::Isometry3d ToIsometry(const SolePose& pose);
 Eigen::Matrix3d TorsoRotation(double roll, double pitch, double yaw);
 
 /// The torso roll tied to the lateral CoM shift (paper section 4): −gain times the CoM's lateral
-/// offset from the middle between the soles [rad].
+/// offset from the middle between the soles [rad], clipped to ±params.max_torso_roll.
 double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target);
 
 /// The arm and head joints of the stance with the given arm swing (left arm forward for > 0).

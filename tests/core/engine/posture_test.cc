@@ -62,6 +62,23 @@ GTEST_TEST(PostureTest, TorsoRollLeansTowardsTheCom) {
   EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t), -0.02);  // negative roll: the left side goes down
 }
 
+// The roll is clipped to body_motion.max_torso_roll, both ways (the gain alone would ask for
+// 6 rad/m x 0.03 m = 0.18 rad here).
+GTEST_TEST(PostureTest, TorsoRollIsClipped) {
+  BodyMotionParams p;
+  p.torso_roll_per_com_offset = 6.0;
+  p.max_torso_roll = 0.08;
+  PostureTarget t;
+  t.left.y = 0.05;
+  t.right.y = -0.05;
+  t.p_FC.y() = 0.03;
+  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t), -0.08);
+  t.p_FC.y() = -0.03;
+  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t), 0.08);
+  t.p_FC.y() = 0.01;  // inside the clip: the gain's roll
+  EXPECT_NEAR(CalcTorsoRoll(p, t), -0.06, 1e-12);
+}
+
 GTEST_TEST(PostureTest, StiffnessByGroup) {
   StiffnessParams s;
   s.legs = 0.8;
