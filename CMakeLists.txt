@@ -24,6 +24,8 @@ include(cmake/lipmwalk.cmake)
 add_subdirectory(src/core)
 # Parameter files (yaml-cpp).
 add_subdirectory(src/config)
+# The cycle record (lipmwalk-lola --record, lipmwalk-sim --record, lipmwalk-sysid).
+add_subdirectory(src/record)
 add_subdirectory(src/lola)
 if(LIPMWALK_BUILD_SIM)
   include(cmake/mujoco.cmake)

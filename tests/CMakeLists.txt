@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(config)
+add_subdirectory(record)
 add_subdirectory(lola)
 if(LIPMWALK_BUILD_SIM)
   add_subdirectory(sim)
