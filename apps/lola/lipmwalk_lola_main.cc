@@ -1,5 +1,5 @@
 // lipmwalk-lola [--socket PATH] [--params FILE...]... [--request SPEC] [--no-stdin] [--no-leds]
-//               [--connect-timeout S] [--max-cycles N] [--dry-run N] [--quiet]
+//               [--connect-timeout S] [--max-cycles N] [--dry-run N] [--record FILE] [--quiet]
 //
 // The real-robot program on a Nao V6: loads the parameters (config/default/walk.yaml, the V6
 // overlay, then each --params file in order), connects to LoLA and runs the control loop with its
@@ -7,7 +7,9 @@
 // (src/lola/request_text.h: `stand`, `speed 0.2 0 0`, `target 1 0 0`, `steps ...`, `quit`);
 // --request gives the first one. Ctrl-C (or `quit`, or the end of --max-cycles N) asks the robot to
 // stand and exits once it stands still; a second Ctrl-C exits at once. --dry-run N prints N decoded
-// sensor packets and sends nothing. A team's own software normally links lipmwalk (or
+// sensor packets and sends nothing. --record FILE writes the cycle record (doc/record.md: every
+// cycle's joint targets and stiffness, measured joints, IMU, FSRs, currents, temperatures) for
+// lipmwalk-sysid. A team's own software normally links lipmwalk (or
 // lipmwalk_lola) instead.
 //
 // Exit status: 0 stopped standing, 1 no connection / connection lost /
@@ -48,7 +50,7 @@ int Usage(const char* why) {
                "lipmwalk-lola: %s\n"
                "usage: lipmwalk-lola [--socket PATH] [--params FILE...] [--request SPEC] "
                "[--no-stdin] [--no-leds] [--connect-timeout S] [--max-cycles N] [--dry-run N] "
-               "[--quiet]\n"
+               "[--record FILE] [--quiet]\n"
                "  requests (stdin or --request): stand | speed VX VY VTHETA | "
                "target X Y THETA [RATIO] | steps X Y THETA ... | quit\n",
                why);
@@ -123,6 +125,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   long max_cycles = -1;
   long dry_run = -1;
+  std::string record_path;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
@@ -154,6 +157,10 @@ int main(int argc, char** argv) {
         return Usage("--connect-timeout needs seconds");
       }
       options.connect_timeout = t;
+    } else if (arg == "--record") {
+      const char* v = value();
+      if (v == nullptr) return Usage("--record needs a file");
+      record_path = v;
     } else if (arg == "--no-stdin") {
       read_stdin = false;
     } else if (arg == "--no-leds") {
@@ -192,6 +199,13 @@ int main(int argc, char** argv) {
 
   try {
     lola::RobotLoop loop(params, options);
+    record::RecordWriter recorder;
+    if (!record_path.empty()) {
+      recorder.Open(record_path, {{"source", "lipmwalk-lola"},
+                                  {"cycle_s", std::to_string(lola::kCycleTime)},
+                                  {"socket", options.client.socket_path}});
+      loop.SetRecorder(&recorder);
+    }
     lola::RequestMailbox& mailbox = *new (g_mailbox) lola::RequestMailbox;
     mailbox.Post(initial);
     if (read_stdin) std::thread(ReadRequests, &mailbox, initial, quiet).detach();
@@ -225,6 +239,14 @@ int main(int argc, char** argv) {
                  lola::RunResultName(result), static_cast<unsigned long long>(loop.stats().cycles),
                  static_cast<unsigned long long>(loop.stats().late_cycles),
                  static_cast<unsigned long long>(loop.stats().sensor_timeouts));
+    if (recorder.is_open()) {
+      const long rows = recorder.rows();
+      if (!recorder.Close()) {
+        std::fprintf(stderr, "lipmwalk-lola: writing %s failed\n", record_path.c_str());
+        return 1;
+      }
+      std::fprintf(stderr, "lipmwalk-lola: wrote %ld cycles to %s\n", rows, record_path.c_str());
+    }
     return result == lola::RunResult::kStopped ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lipmwalk-lola: %s\n", e.what());

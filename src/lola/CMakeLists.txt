@@ -24,5 +24,5 @@ add_library(lipmwalk_lola STATIC
 target_include_directories(lipmwalk_lola PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 # MSGPACK_NO_BOOST: msgpack-cxx without its optional Boost adaptors (header-only either way)
 target_compile_definitions(lipmwalk_lola PUBLIC MSGPACK_NO_BOOST)
-target_link_libraries(lipmwalk_lola PUBLIC lipmwalk msgpackc-cxx Threads::Threads)
+target_link_libraries(lipmwalk_lola PUBLIC lipmwalk lipmwalk_record msgpackc-cxx Threads::Threads)
 lipmwalk_warnings(lipmwalk_lola)

@@ -181,11 +181,29 @@ CycleResult RobotLoop::RunCycle(const WalkRequest& request) {
       if (status == IoStatus::kOk) {
         std::memcpy(last_packet_.data(), packet.data, packet.size);
         last_packet_size_ = packet.size;
+        sent_target_ = output_.joint_target;
+        sent_stiffness_ = output_.stiffness;
+        have_sent_ = true;
       } else {
         result = client_.connected() ? CycleResult::kWriteFailed : CycleResult::kDisconnected;
       }
     }
     stats_.safe_commands = watchdog_safe_commands_;
+  }
+  if (recorder_ != nullptr) {
+    // after the send: the record's I/O never delays a command
+    row_.time_s = frame_.time;
+    const bool engine_command = result == CycleResult::kOk || !have_sent_;
+    row_.target = engine_command ? output_.joint_target : sent_target_;
+    row_.stiffness = engine_command ? output_.stiffness : sent_stiffness_;
+    row_.measured = frame_.joint_position;
+    row_.accelerometer = frame_.accelerometer;
+    row_.gyroscope = frame_.gyroscope;
+    row_.torso_angles = frame_.torso_angles;
+    row_.fsr = frame_.fsr;
+    row_.current_a = sensors_.current;
+    row_.temperature_c = sensors_.temperature;
+    recorder_->Write(row_);
   }
   switch (result) {
     case CycleResult::kOk:

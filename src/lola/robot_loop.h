@@ -38,6 +38,7 @@
 #include "lola/decoder.h"
 #include "lola/encoder.h"
 #include "lola/request_text.h"
+#include "record/record.h"
 
 namespace lipmwalk::lola {
 
@@ -132,6 +133,12 @@ class RobotLoop {
   const Decoder& decoder() const { return decoder_; }
   const RobotLoopOptions& options() const { return options_; }
 
+  /// Writes one record row (record/record.h, doc/record.md) per cycle that received a sensor
+  /// packet, after the command went out: the frame, the joint targets and stiffness in force
+  /// (the engine's, or on a late cycle the previous ones, which the watchdog resent), the currents
+  /// and the temperatures. Null: no record. The writer must outlive the loop's cycles.
+  void SetRecorder(record::RecordWriter* recorder) { recorder_ = recorder; }
+
   /// Test hook, called after the engine's update each cycle (e.g. to make a cycle late).
   void SetComputeHook(std::function<void(std::uint64_t cycle)> hook) { hook_ = std::move(hook); }
 
@@ -159,6 +166,11 @@ class RobotLoop {
   RobotLoopStats stats_;
   Leds leds_;
   std::function<void(std::uint64_t)> hook_;
+  record::RecordWriter* recorder_ = nullptr;
+  record::CycleRow row_;
+  LolaJointArray sent_target_{};     ///< the joint targets of the last packet sent [rad]
+  LolaJointArray sent_stiffness_{};  ///< its stiffness
+  bool have_sent_ = false;
 
   // shared with the watchdog thread (guarded by mutex_): the socket writes, the last packet
   std::mutex mutex_;

@@ -13,6 +13,7 @@
 #include "lipmwalk/walking_engine.h"
 #include "lola/emulator.h"
 #include "lola_test_util.h"
+#include "record/record.h"
 
 namespace lipmwalk::lola {
 namespace {
@@ -92,6 +93,37 @@ TEST_F(ProgramTest, RunsAgainstTheEmulatorAndStops) {
   EXPECT_EQ(st.rejected_packets, 0) << st.last_error;
   std::lock_guard<std::mutex> lock(mutex_);
   for (const ActuatorCommand& c : commands_) ASSERT_TRUE(c.has_position && c.has_stiffness);
+}
+
+// --record FILE: the cycle record of the run, one row per cycle with the commands sent.
+TEST_F(ProgramTest, RecordWritesTheCycleRecord) {
+  StartEmulator(-1);
+  const std::string file = path_.path + ".csv";
+  std::string out;
+  EXPECT_EQ(RunShell(Program() + " --socket " + path_.path + " --record " + file +
+                         " --request 'speed 0.05 0 0' --no-stdin --quiet --max-cycles 40 2>&1",
+                     &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("cycles to " + file), std::string::npos) << out;
+  emulator_->Stop();
+  const record::Record rec = record::ReadRecord(file);
+  std::remove(file.c_str());
+  EXPECT_EQ(rec.Meta("source"), "lipmwalk-lola");
+  EXPECT_EQ(rec.Meta("cycle_s"), std::to_string(kCycleTime));
+  std::lock_guard<std::mutex> lock(mutex_);
+  // every command that went out has its row (the emulator may not have read the very last)
+  ASSERT_GE(rec.rows.size(), 40u);
+  ASSERT_GE(rec.rows.size(), commands_.size());
+  for (std::size_t k = 0; k < commands_.size(); ++k) {
+    EXPECT_NEAR(rec.rows[k].target[Index(Joint::kLKneePitch)],
+                commands_[k].position[Index(Joint::kLKneePitch)], 1e-6);
+    EXPECT_NEAR(rec.rows[k].measured[Index(Joint::kLKneePitch)], stand_[Index(Joint::kLKneePitch)],
+                1e-6);
+  }
+  for (std::size_t k = 1; k < rec.rows.size(); ++k) {
+    EXPECT_GT(rec.rows[k].time_s, rec.rows[k - 1].time_s);
+  }
 }
 
 // --params files apply after the defaults: a leg stiffness of 0.55 reaches the knee commands.

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -161,6 +162,59 @@ GTEST_TEST(RobotLoopTest, WatchdogHoldsTheLastCommandWhenACycleIsLate) {
   EXPECT_TRUE(SameCommand(cmds[119], cmds[118]));
   // the engine is walking, so a fresh command differs from the previous one
   EXPECT_FALSE(SameCommand(cmds[121], cmds[120]));
+}
+
+// --record: one row per cycle, holding the frame the engine got (the echo robot's joints, its
+// 30 deg C), and the command that went out: on the late cycle the watchdog's resent one.
+GTEST_TEST(RobotLoopTest, RecordsEveryCycleWithTheCommandThatWentOut) {
+  testing::TempSocket path("record");
+  EchoRobot robot(path.path);
+  RobotLoopOptions o = Options(path.path);
+  o.compute_budget = 0.05;
+  RobotLoop loop(testing::RobotParams(), o);
+  loop.SetComputeHook([](std::uint64_t cycle) {
+    if (cycle == 120) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  });
+  const std::string file = path.path + ".csv";
+  record::RecordWriter recorder;
+  recorder.Open(file, {{"source", "robot_loop_test"}});
+  loop.SetRecorder(&recorder);
+  ASSERT_EQ(loop.Connect(5.0), IoStatus::kOk);
+  WalkRequest walk;
+  walk.mode = WalkRequest::Mode::kSpeed;
+  walk.speed = {0.1, 0.0, 0.0};
+  std::vector<CycleResult> results;
+  std::vector<SensorFrame> frames;
+  for (int k = 0; k < 130; ++k) {
+    results.push_back(loop.RunCycle(walk));
+    frames.push_back(loop.frame());
+  }
+  ASSERT_TRUE(recorder.Close());
+  const std::vector<ActuatorCommand> cmds = robot.commands(130);
+  ASSERT_EQ(cmds.size(), 130u);
+  ASSERT_EQ(results[119], CycleResult::kLate);
+
+  const record::Record rec = record::ReadRecord(file);
+  std::remove(file.c_str());
+  EXPECT_EQ(rec.Meta("source"), "robot_loop_test");
+  ASSERT_EQ(rec.rows.size(), 130u);
+  for (int k = 0; k < 130; ++k) {
+    const record::CycleRow& row = rec.rows[k];
+    EXPECT_NEAR(row.time_s, frames[k].time, 1e-8);
+    for (int j = 0; j < kNumLolaJoints; ++j) {
+      // the packet carries float32; the record the double the engine computed
+      EXPECT_NEAR(row.target[j], cmds[k].position[j], 1e-6) << k << " " << j;
+      EXPECT_NEAR(row.stiffness[j], cmds[k].stiffness[j], 1e-6) << k << " " << j;
+      EXPECT_NEAR(row.measured[j], frames[k].joint_position[j], 1e-8);
+      EXPECT_NEAR(row.temperature_c[j], 30.0, 1e-6);
+      EXPECT_NEAR(row.current_a[j], 0.0, 1e-9);
+    }
+    EXPECT_NEAR(row.accelerometer[2], frames[k].accelerometer[2], 1e-6);
+    EXPECT_NEAR(row.fsr[0], frames[k].fsr[0], 1e-6);
+  }
+  // the late cycle's row holds the previous command (what the robot executed), not the engine's
+  EXPECT_EQ(rec.rows[119].target, rec.rows[118].target);
+  EXPECT_NE(rec.rows[119].target, loop.output().joint_target);
 }
 
 // LoLA stops sending for 15 cycles: each silent cycle is answered with the last command, and
