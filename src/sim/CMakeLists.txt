@@ -6,10 +6,12 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_library(lipmwalk_sim STATIC
   controller_factory.cc
   engine_controller.cc
+  excite_controller.cc
   json.cc
   mjcf.cc
   mujoco_model.cc
   runner.cc
+  sim_record.cc
   scenario.cc
   sensors.cc
   servo.cc
@@ -17,5 +19,5 @@ add_library(lipmwalk_sim STATIC
   stand_controller.cc
   video.cc)
 target_include_directories(lipmwalk_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
-target_link_libraries(lipmwalk_sim PUBLIC lipmwalk lipmwalk_config mujoco::mujoco yaml-cpp PRIVATE OpenGL::EGL)
+target_link_libraries(lipmwalk_sim PUBLIC lipmwalk lipmwalk_config lipmwalk_record mujoco::mujoco yaml-cpp PRIVATE OpenGL::EGL)
 lipmwalk_warnings(lipmwalk_sim)

@@ -4,12 +4,13 @@
 
 #include "core/engine/posture.h"
 #include "sim/engine_controller.h"
+#include "sim/excite_controller.h"
 #include "sim/stand_controller.h"
 
 namespace lipmwalk::sim {
 
 const std::vector<std::string>& ControllerNames() {
-  static const std::vector<std::string> kNames = {"walk", "stand"};
+  static const std::vector<std::string> kNames = {"walk", "stand", "excite"};
   return kNames;
 }
 
@@ -22,6 +23,16 @@ ControllerSetup MakeController(const Scenario& scenario, const Simulator& sim) {
     setup.initial_stiffness = StandStiffness();
     setup.controller =
         std::make_unique<StandController>(setup.initial_posture, setup.initial_stiffness);
+    return setup;
+  }
+  if (scenario.controller == "excite") {
+    const StandPosture posture =
+        ComputeStandPosture(sim.model(), sim.index(), sim.robot_data(), StandPostureSpec{});
+    ControllerSetup setup;
+    setup.initial_posture = posture.q;
+    setup.initial_stiffness = StandStiffness();
+    setup.controller = std::make_unique<ExciteController>(
+        setup.initial_posture, setup.initial_stiffness, scenario.cycle_s);
     return setup;
   }
   if (scenario.controller == "walk") {

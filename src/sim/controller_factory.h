@@ -19,7 +19,8 @@ struct ControllerSetup {
   LolaJointArray initial_stiffness{};  ///< 0..1
 };
 
-/// Names MakeController accepts: "walk" (the walking engine, the default) and "stand".
+/// Names MakeController accepts: "walk" (the walking engine, the default), "stand" and "excite"
+/// (ExciteController around the stand posture with StandStiffness(), for a fixed-base robot).
 const std::vector<std::string>& ControllerNames();
 
 /// Builds the controller named by scenario.controller. "walk": the WalkingEngine with

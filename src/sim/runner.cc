@@ -14,6 +14,7 @@
 
 #include "sim/json.h"
 #include "sim/sensors.h"
+#include "sim/sim_record.h"
 
 namespace lipmwalk::sim {
 namespace {
@@ -222,6 +223,14 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     std::fwrite(header.data(), 1, header.size(), log.get());
   }
 
+  record::RecordWriter recorder;
+  record::CycleRow record_row;
+  if (!options.record_path.empty()) {
+    const fs::path parent = fs::path(options.record_path).parent_path();
+    if (!parent.empty()) fs::create_directories(parent);
+    recorder.Open(options.record_path, SimRecordMetadata(scenario));
+  }
+
   std::unique_ptr<VideoRecorder> video;
   if (!options.video_path.empty()) {
     const fs::path parent = fs::path(options.video_path).parent_path();
@@ -298,6 +307,10 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       fsr_right += frame.fsr[4 + i];
     }
     if (options.on_cycle) options.on_cycle(CycleRecord{t, X_0T, p_0C, &frame, &out});
+    if (recorder.is_open()) {
+      FillRecordRow(frame, out, sim, &record_row);
+      recorder.Write(record_row);
+    }
     if (log != nullptr) {
       const std::array<double, 2> angles = TorsoAngles(gt.R_WT);
       row.Clear();
@@ -400,6 +413,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       r.fell = true;
       r.fall_time_s = sim.time();
     }
+  }
+  if (recorder.is_open() && !recorder.Close()) {
+    throw std::runtime_error("RunScenario: writing " + options.record_path + " failed");
   }
   if (video != nullptr) {
     video->Close();

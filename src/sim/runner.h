@@ -15,6 +15,7 @@
 //   target_<Joint> (25, LoLA order): the controller's output of cycle k;
 //   meas_<Joint> (25): the joint angles of the frame the controller got at cycle k (delayed, with
 //   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k.
+// With RunOptions::record_path, also the cycle record (sim_record.h, doc/record.md).
 // summary.json: see RunResult; fixed formatting (%.6f), so that the same scenario and seed give a
 // byte-identical file once the timing fields are left out (RunOptions::write_timing = false,
 // `--no-timing`): wall-clock timings are never reproducible.
@@ -66,6 +67,8 @@ struct RunOptions {
   /// With video_path: only cycles with video_from_s <= t_k < video_to_s are rendered [s].
   double video_from_s = 0.0;
   double video_to_s = std::numeric_limits<double>::infinity();
+  /// The cycle record (sim_record.h, doc/record.md) is written here; empty: none.
+  std::string record_path;
   /// Called once per cycle, after the controller's update and before the physics step.
   std::function<void(const CycleRecord&)> on_cycle;
 };

@@ -128,9 +128,10 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
   Scenario s;
   s.path = name;
   if (!root.IsMap()) r.Fail(root, "", "a scenario is a map of keys");
-  r.CheckKeys(root, "",
-              {"robot", "controller", "cycle_s", "physics_dt_s", "duration_s", "seed", "noise",
-               "closed_loop", "latency", "stop_on_fall", "params", "commands", "pushes"});
+  r.CheckKeys(
+      root, "",
+      {"robot", "controller", "cycle_s", "physics_dt_s", "duration_s", "seed", "noise",
+       "closed_loop", "latency", "stop_on_fall", "params", "commands", "pushes", "fixed_base"});
   if (root["robot"]) s.robot = r.OneOf(root["robot"], "robot", {"nao_v6", "nao_v5"});
   s.version = s.robot == "nao_v5" ? body::RobotVersion::kV5 : body::RobotVersion::kV6;
   if (root["controller"])
@@ -155,6 +156,7 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
   if (root["noise"]) s.noise = ReadNoise(r, root["noise"], &s.noise_name);
   if (root["closed_loop"]) s.closed_loop = r.Bool(root["closed_loop"], "closed_loop");
   if (root["stop_on_fall"]) s.stop_on_fall = r.Bool(root["stop_on_fall"], "stop_on_fall");
+  if (root["fixed_base"]) s.fixed_base = r.Bool(root["fixed_base"], "fixed_base");
   s.latency = DefaultLatency(s.cycle_s);
   if (const YAML::Node lat = root["latency"]) {
     r.RequireMap(lat, "latency");
@@ -240,6 +242,8 @@ SimOptions MakeSimOptions(const Scenario& scenario) {
   o.noise = scenario.noise;
   o.latency = scenario.latency;
   o.seed = scenario.seed;
+  o.model.fixed_base = scenario.fixed_base;
+  o.variation = scenario.variation;
   return o;
 }
 

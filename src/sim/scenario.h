@@ -10,6 +10,8 @@
 //   closed_loop: true       # false = observer/correction off (for the engine)
 //   latency: {actuator_frames: 1, sensor_frames: 1}   # default: DefaultLatency(cycle_s)
 //   stop_on_fall: true      # end the run when the robot falls
+//   fixed_base: false       # true: the torso welded 0.6 m above the floor (the robot held in
+//                           # the air; ModelOptions::fixed_base), e.g. for `controller: excite`
 //   params: {}              # engine parameter overrides, kept as a YAML node for the engine
 //   commands:               # piecewise-constant walk requests, strictly increasing t
 //     - {t: 0.0, mode: stand}
@@ -67,7 +69,8 @@ struct Scenario {
   bool closed_loop = true;
   LatencyOptions latency;
   bool stop_on_fall = true;
-  YAML::Node params;  ///< the `params` node as written (a map; null if absent)
+  bool fixed_base = false;  ///< ModelOptions::fixed_base
+  YAML::Node params;        ///< the `params` node as written (a map; null if absent)
   std::vector<ScenarioCommand> commands;
   std::vector<Push> pushes;
   RobotVariation variation;  ///< `robot_variation` (robot_variation.h); nominal if absent
