@@ -32,6 +32,7 @@ if(LIPMWALK_BUILD_SIM)
   add_subdirectory(src/sim)
   add_subdirectory(src/eval)
   add_subdirectory(src/tune)
+  add_subdirectory(src/sysid)
 endif()
 add_subdirectory(apps)
 

@@ -1,0 +1,127 @@
+// lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... [--evaluations N]
+//                [--quiet]
+//
+// Fits the simulated robot's servo and variation parameters to cycle records (doc/record.md;
+// written by lipmwalk-lola --record or lipmwalk-sim --record) so that the simulator, driven by
+// the logged commands, reproduces the logged measurements (src/sysid/sysid.h, doc/sysid.md).
+// Records of a robot held in the air (`# base: fixed`) fit the leg servos and the delay; records
+// on the floor (`# base: free`) fit the encoder offsets and the IMU tilt. --base gives the base of
+// records that do not say (a robot's record does not). --heldout LOG: a record that is not
+// fitted, only predicted with the nominal and the fitted robot.
+//
+// Writes DIR/robot_variation.yaml (a scenario's `robot_variation` map), DIR/fit.json and
+// DIR/fit.md (the fitted values, the residual RMS before and after per joint group).
+// Exit status: 0 done, 1 failed, 2 bad arguments or records.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "sysid/sysid.h"
+
+namespace {
+
+int Usage(const char* why) {
+  std::fprintf(stderr,
+               "lipmwalk-sysid: %s\n"
+               "usage: lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... "
+               "[--evaluations N] [--quiet]\n",
+               why);
+  return 2;
+}
+
+bool WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace lipmwalk;
+  std::vector<std::string> fit_paths, heldout_paths;
+  std::string out_dir, base_fallback;
+  bool quiet = false;
+  sysid::FitOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    if (arg == "--out" || arg == "--base" || arg == "--heldout" || arg == "--evaluations") {
+      const char* v = value();
+      if (v == nullptr) return Usage((arg + " needs a value").c_str());
+      if (arg == "--out") {
+        out_dir = v;
+      } else if (arg == "--base") {
+        base_fallback = v;
+        if (base_fallback != "fixed" && base_fallback != "free") {
+          return Usage("--base is fixed or free");
+        }
+      } else if (arg == "--heldout") {
+        heldout_paths.push_back(v);
+      } else {
+        char* end = nullptr;
+        const long n = std::strtol(v, &end, 10);
+        if (*end != '\0' || n < 10) return Usage("--evaluations needs a count >= 10");
+        options.nelder_mead_evaluations = static_cast<int>(n);
+      }
+    } else if (arg == "--quiet") {
+      quiet = true;
+    } else if (arg == "-h" || arg == "--help") {
+      Usage("help");
+      return 0;
+    } else if (!arg.empty() && arg[0] == '-') {
+      return Usage(("unknown option " + arg).c_str());
+    } else {
+      fit_paths.push_back(arg);
+    }
+  }
+  if (fit_paths.empty()) return Usage("no record given");
+  if (out_dir.empty()) return Usage("--out DIR is required");
+
+  const auto load = [&](const std::string& path) {
+    sysid::Log log;
+    log.name = path;
+    log.rec = record::ReadRecord(path);
+    log.fixed_base = sysid::IsFixedBase(log.rec, path, base_fallback);
+    if (log.rec.rows.empty()) throw record::RecordError(path + ": no rows");
+    return log;
+  };
+  std::vector<sysid::Log> logs, heldout;
+  try {
+    for (const std::string& p : fit_paths) logs.push_back(load(p));
+    for (const std::string& p : heldout_paths) heldout.push_back(load(p));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lipmwalk-sysid: %s\n", e.what());
+    return 2;
+  }
+  if (!quiet) options.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
+
+  try {
+    const sysid::FitResult fit = sysid::Fit(logs, options);
+    std::vector<std::pair<std::string, sysid::Residual>> predicted, nominal;
+    for (const sysid::Log& l : heldout) {
+      predicted.emplace_back(l.name, sysid::Predict(l, fit.variation, options));
+      nominal.emplace_back(l.name, sysid::Predict(l, sim::RobotVariation{}, options));
+    }
+    std::filesystem::create_directories(out_dir);
+    const std::filesystem::path dir(out_dir);
+    const std::string md = sysid::FitMarkdown(fit, predicted, nominal);
+    if (!WriteFile((dir / "robot_variation.yaml").string(), sysid::VariationYaml(fit.variation)) ||
+        !WriteFile((dir / "fit.json").string(), sysid::FitJson(fit, predicted, nominal)) ||
+        !WriteFile((dir / "fit.md").string(), md)) {
+      std::fprintf(stderr, "lipmwalk-sysid: cannot write to %s\n", out_dir.c_str());
+      return 1;
+    }
+    if (!quiet) std::printf("%s", md.c_str());
+    std::printf("wrote %s/robot_variation.yaml, %s/fit.json, %s/fit.md\n", out_dir.c_str(),
+                out_dir.c_str(), out_dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lipmwalk-sysid: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,183 @@
+// System identification: fits the simulated robot's servo and variation parameters to a cycle
+// record (record/record.h) so that the simulator, driven by the record's commands, reproduces the
+// record's measurements. lipmwalk-sysid (apps/sysid) is a command line around it; doc/sysid.md
+// explains the method, what each log identifies and what it cannot.
+//
+// Replay (open loop). A Simulator with the candidate RobotVariation and no sensor noise starts at
+// rest in the record's first measured posture less the candidate encoder offsets (the true joint
+// angles), the record's base (fixed: torso welded in the air; free: on the floor), and is driven
+// row by row: at row k its frame is compared with the record's row k, then it steps with row k's
+// targets and stiffness. The record's commands came from whatever controlled the robot (the
+// walking engine's closed loop, the excitation); the replay does not close any loop, so it shows
+// the robot's response to exactly those commands.
+//
+// Residual. Per row, the leg joints' measured angles [rad] divided by joint_std, and on a free
+// base also the torso angles divided by angle_std and the 8 FSRs divided by fsr_std: a weighted
+// least squares whose weights are the inverse of each channel's noise (maximum likelihood for
+// Gaussian noise). Reported as the unweighted RMS per group: left leg, right leg [rad], torso
+// angles [rad], FSRs [kg].
+//
+// Fit. Two stages, each on the parameters its log identifies (doc/sysid.md):
+//   1. fixed base (robot held in the air, record::ExcitationTargets): the delay by a grid over
+//      whole physics steps, then the leg servos' armature, friction, backlash and strength scales
+//      (one value per parameter for all leg joints) by a bounded Nelder-Mead on the residual,
+//      then the delay again around its value;
+//   2. free base (standing, walking): the leg joints' encoder offsets and the IMU's mount tilt by
+//      Gauss-Newton with finite differences and a Gaussian prior (offset_prior_std), the servo
+//      parameters held at stage 1's values.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lipmwalk/joints.h"
+#include "record/record.h"
+#include "sim/robot_variation.h"
+#include "sim/simulator.h"
+
+namespace lipmwalk::sysid {
+
+/// What a parameter changes in a RobotVariation.
+enum class Field : int {
+  kArmatureScale = 0,  ///< armature_scale of `joints`
+  kFrictionScale,      ///< joint_friction_scale of `joints`
+  kBacklash,           ///< backlash_rad of `joints` [rad]
+  kStrengthScale,      ///< servo_strength_scale of `joints`
+  kLatency,            ///< extra_latency_s [s]
+  kJointOffset,        ///< joint_offset_rad of `joints` [rad]
+  kImuBias,            ///< imu_angle_bias_rad[index] [rad]
+};
+
+struct Parameter {
+  std::string name;  ///< e.g. "legs.armature_scale", "LHipRoll.joint_offset_rad"
+  Field field = Field::kArmatureScale;
+  std::vector<int> joints;    ///< LoLA indices (per-joint fields)
+  int index = 0;              ///< kImuBias: 0 roll, 1 pitch
+  double lo = 0.0, hi = 1.0;  ///< bounds
+  double nominal = 0.0;       ///< the nominal robot's value
+};
+
+/// Sets the parameter's field in *v to `value`.
+void Apply(const Parameter& p, double value, sim::RobotVariation* v);
+/// The parameter's value in v (the first joint's, for a group).
+double Value(const Parameter& p, const sim::RobotVariation& v);
+
+/// LoLA indices of the leg joints the record drives (LHipYawPitch .. RAnkleRoll: 7..17).
+std::vector<int> LegJoints();
+
+/// Stage 1's continuous parameters: legs.armature_scale [0.2, 4], legs.joint_friction_scale
+/// [0, 5], legs.backlash_rad [0, 0.03], legs.servo_strength_scale [0.3, 1.5].
+std::vector<Parameter> AirParameters();
+/// Stage 2's: joint_offset_rad of the 11 leg joints [-0.1, 0.1] and imu roll, pitch [-0.1, 0.1].
+std::vector<Parameter> FloorParameters();
+
+struct ReplayOptions {
+  body::RobotVersion version = body::RobotVersion::kV6;
+  double cycle_s = 0.012;  ///< the record's cycle [s]
+  bool fixed_base = true;
+  double fixed_base_height = 0.6;  ///< [m] (ModelOptions)
+  /// The simulator's frame latency; default: sim::DefaultLatency(cycle_s).
+  bool default_latency = true;
+  sim::LatencyOptions latency;
+  int max_rows = -1;  ///< replay at most this many rows (< 0: all)
+};
+
+/// The replayed measurements, one entry per record row.
+struct Replay {
+  std::vector<LolaJointArray> q;                    ///< measured joint angles [rad]
+  std::vector<std::array<double, 2>> torso_angles;  ///< [rad]
+  std::vector<std::array<double, 8>> fsr;           ///< [kg]
+  bool fell = false;  ///< torso tilt beyond 45 deg (free base): the rest is not comparable
+};
+
+/// Replays the record's commands on the simulated robot with variation v (see the file comment).
+Replay RunReplay(const record::Record& rec, const sim::RobotVariation& v, const ReplayOptions& o);
+
+struct ResidualOptions {
+  double joint_std = 0.002;  ///< [rad]: encoder step 2 pi / 4096 = 1.5 mrad, plus model error
+  double angle_std = 0.005;  ///< [rad]: the IMU angle's noise and drift
+  double fsr_std = 0.1;      ///< [kg]
+  bool use_angles = false;   ///< add the torso angles (free base)
+  bool use_fsr = false;      ///< add the FSRs (free base)
+  int skip_rows = 0;         ///< rows left out at the start (a settling transient)
+};
+
+/// Unweighted RMS per group and the weighted cost.
+struct Residual {
+  double cost = 0.0;  ///< mean of the squared weighted residuals
+  double left_leg_rad = 0.0, right_leg_rad = 0.0, legs_rad = 0.0;  ///< joint angle RMS
+  double torso_angles_rad = 0.0;
+  double fsr_kg = 0.0;
+  int rows = 0;
+};
+
+Residual Evaluate(const record::Record& rec, const Replay& r, const ResidualOptions& o);
+/// The weighted residual vector (for Gauss-Newton).
+std::vector<double> ResidualVector(const record::Record& rec, const Replay& r,
+                                   const ResidualOptions& o);
+
+struct FitOptions {
+  ReplayOptions replay;        ///< fixed_base and cycle_s are set per log
+  int max_latency_steps = 10;  ///< stage 1 grid: 0 .. this many physics steps
+  int nelder_mead_evaluations = 120;
+  int gauss_newton_iterations = 4;
+  double offset_prior_std = 0.03;  ///< [rad] prior on every offset and the IMU tilt
+  double offset_step = 0.002;      ///< finite-difference step [rad]
+  /// Progress lines (may be empty).
+  std::function<void(const std::string&)> log;
+};
+
+/// One fitted parameter, for fit.json / fit.md.
+struct FittedValue {
+  std::string name;
+  double nominal = 0.0;
+  double value = 0.0;
+  double std = -1.0;  ///< posterior standard deviation where computed (Gauss-Newton), else -1
+};
+
+struct StageReport {
+  std::string stage;  ///< "air" or "floor"
+  std::string log;    ///< the record's path or name
+  Residual before;    ///< nominal robot
+  Residual after;     ///< fitted robot
+  int evaluations = 0;
+  std::vector<FittedValue> values;
+};
+
+struct FitResult {
+  sim::RobotVariation variation;  ///< the fitted robot (name "sysid")
+  std::vector<StageReport> stages;
+};
+
+/// A record with its name (for the report) and its base.
+struct Log {
+  std::string name;
+  record::Record rec;
+  bool fixed_base = true;
+};
+
+/// Fits stage 1 on every fixed-base log, stage 2 on every free-base log (either may be absent).
+FitResult Fit(const std::vector<Log>& logs, const FitOptions& o);
+
+/// The residual of a log replayed on a variation (prediction check of a held-out log).
+Residual Predict(const Log& log, const sim::RobotVariation& v, const FitOptions& o);
+
+/// The base of a record: its `base` metadata ("fixed" or "free"); `fallback` when absent.
+/// @throws record::RecordError on another value
+bool IsFixedBase(const record::Record& rec, const std::string& name, const std::string& fallback);
+/// The cycle of a record: its `cycle_s` metadata, else the median row interval, else 0.012 s.
+double CycleOf(const record::Record& rec);
+
+/// The fitted variation's YAML: a `robot_variation:` map with the fitted fields.
+std::string VariationYaml(const sim::RobotVariation& v);
+/// fit.json and fit.md texts.
+std::string FitJson(const FitResult& r,
+                    const std::vector<std::pair<std::string, Residual>>& heldout,
+                    const std::vector<std::pair<std::string, Residual>>& heldout_nominal);
+std::string FitMarkdown(const FitResult& r,
+                        const std::vector<std::pair<std::string, Residual>>& heldout,
+                        const std::vector<std::pair<std::string, Residual>>& heldout_nominal);
+
+}  // namespace lipmwalk::sysid
