@@ -10,6 +10,7 @@ add_library(lipmwalk_sim STATIC
   json.cc
   mjcf.cc
   mujoco_model.cc
+  robot_variation.cc
   runner.cc
   sim_record.cc
   scenario.cc

@@ -128,10 +128,10 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
   Scenario s;
   s.path = name;
   if (!root.IsMap()) r.Fail(root, "", "a scenario is a map of keys");
-  r.CheckKeys(
-      root, "",
-      {"robot", "controller", "cycle_s", "physics_dt_s", "duration_s", "seed", "noise",
-       "closed_loop", "latency", "stop_on_fall", "params", "commands", "pushes", "fixed_base"});
+  r.CheckKeys(root, "",
+              {"robot", "controller", "cycle_s", "physics_dt_s", "duration_s", "seed", "noise",
+               "closed_loop", "latency", "stop_on_fall", "params", "commands", "pushes",
+               "robot_variation", "fixed_base"});
   if (root["robot"]) s.robot = r.OneOf(root["robot"], "robot", {"nao_v6", "nao_v5"});
   s.version = s.robot == "nao_v5" ? body::RobotVersion::kV5 : body::RobotVersion::kV6;
   if (root["controller"])
@@ -193,6 +193,13 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
     for (std::size_t i = 0; i < pushes.size(); ++i) {
       s.pushes.push_back(ReadPush(r, pushes[i], "pushes[" + std::to_string(i) + "]", s.duration_s,
                                   s.physics_dt_s));
+    }
+  }
+  if (const YAML::Node v = root["robot_variation"]) {
+    try {
+      s.variation = ReadRobotVariation(v, name, DefaultProfileDir(), "robot_variation");
+    } catch (const RobotVariationError& e) {
+      throw ScenarioError(e.what());  // the same file:line:column: key: what
     }
   }
   return s;
