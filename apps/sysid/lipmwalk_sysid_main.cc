@@ -1,5 +1,5 @@
 // lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... [--evaluations N]
-//                [--quiet]
+//                [--no-servo] [--no-offsets] [--quiet]
 //
 // Fits the simulated robot's servo and variation parameters to cycle records (doc/record.md;
 // written by lipmwalk-lola --record or lipmwalk-sim --record) so that the simulator, driven by
@@ -7,7 +7,8 @@
 // Records of a robot held in the air (`# base: fixed`) fit the leg servos and the delay; records
 // on the floor (`# base: free`) fit the encoder offsets and the IMU tilt. --base gives the base of
 // records that do not say (a robot's record does not). --heldout LOG: a record that is not
-// fitted, only predicted with the nominal and the fitted robot.
+// fitted, only predicted with the nominal and the fitted robot. --no-servo / --no-offsets leave
+// out the servo scales (stage 1b) / the offsets and IMU tilt (stage 2).
 //
 // Writes DIR/robot_variation.yaml (a scenario's `robot_variation` map), DIR/fit.json and
 // DIR/fit.md (the fitted values, the residual RMS before and after per joint group).
@@ -28,7 +29,7 @@ int Usage(const char* why) {
   std::fprintf(stderr,
                "lipmwalk-sysid: %s\n"
                "usage: lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... "
-               "[--evaluations N] [--quiet]\n",
+               "[--evaluations N] [--no-servo] [--no-offsets] [--quiet]\n",
                why);
   return 2;
 }
@@ -68,6 +69,10 @@ int main(int argc, char** argv) {
         if (*end != '\0' || n < 10) return Usage("--evaluations needs a count >= 10");
         options.nelder_mead_evaluations = static_cast<int>(n);
       }
+    } else if (arg == "--no-servo") {
+      options.fit_servo = false;
+    } else if (arg == "--no-offsets") {
+      options.fit_offsets = false;
     } else if (arg == "--quiet") {
       quiet = true;
     } else if (arg == "-h" || arg == "--help") {

@@ -22,7 +22,6 @@ std::string Num(double v, const char* format = "%.6g") {
   return buf;
 }
 
-
 // A bounded Nelder-Mead on u in [0, 1]^n (each parameter scaled to its bounds).
 std::vector<double> NelderMead(const std::function<double(const std::vector<double>&)>& f,
                                std::vector<double> u0, double step, int max_evaluations,
@@ -365,7 +364,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
     };
     latency_search(0, o.max_latency_steps);
     // 1b. the servo, at that delay
-    const std::vector<Parameter> params = AirParameters();
+    const std::vector<Parameter> params = o.fit_servo ? AirParameters() : std::vector<Parameter>{};
     std::vector<double> u0;
     for (const Parameter& p : params) u0.push_back((p.nominal - p.lo) / (p.hi - p.lo));
     const auto to_variation = [&](const std::vector<double>& u) {
@@ -376,12 +375,14 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
       return w;
     };
     int nm_evaluations = 0;
-    const std::vector<double> u = NelderMead(
-        [&](const std::vector<double>& x) {
-          const double c = cost_of(air, to_variation(x));
-          return c;
-        },
-        u0, 0.15, o.nelder_mead_evaluations, &nm_evaluations);
+    const std::vector<double> u = params.empty()
+                                      ? std::vector<double>{}
+                                      : NelderMead(
+                                            [&](const std::vector<double>& x) {
+                                              const double c = cost_of(air, to_variation(x));
+                                              return c;
+                                            },
+                                            u0, 0.15, o.nelder_mead_evaluations, &nm_evaluations);
     v = to_variation(u);
     say("air: servo after " + std::to_string(nm_evaluations) + " evaluations");
     // 1c. the delay again, on the fitted servo
@@ -396,7 +397,11 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
     }
   }
 
-  if (!floor.empty()) {
+  // 2. on every log: fixed-base logs see the offsets through the gravity torque (weakly), floor
+  // logs through the torso angles and the FSRs
+  floor.clear();
+  for (const Log& l : logs) floor.push_back(&l);
+  if (!floor.empty() && o.fit_offsets) {
     // 2. offsets and IMU tilt by Gauss-Newton with a Gaussian prior
     const std::vector<Parameter> params = FloorParameters();
     const int n = static_cast<int>(params.size());
@@ -455,7 +460,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
     const double sigma2 = r.squaredNorm() / dof;
     const Eigen::MatrixXd cov = JtJ.inverse() * sigma2;
     for (const Log* l : floor) {
-      StageReport s = report("floor", *l, v);
+      StageReport s = report(l->fixed_base ? "offsets (air log)" : "offsets (floor log)", *l, v);
       for (int i = 0; i < n; ++i) {
         s.values.push_back({params[i].name, params[i].nominal, Value(params[i], v),
                             std::sqrt(std::max(0.0, cov(i, i)))});
@@ -470,33 +475,9 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
 }
 
 std::string VariationYaml(const sim::RobotVariation& v) {
-  std::ostringstream y;
-  y << "# Fitted by lipmwalk-sysid (doc/sysid.md). Use it as a scenario's robot_variation.\n";
-  y << "robot_variation:\n";
-  const auto group = [&](const char* key, const LolaJointArray& a, double nominal) {
-    // the fit gives one value to all leg joints
-    if (std::abs(a[7] - nominal) > 0.0)
-      y << "  " << key << ": {legs: " << Num(a[7], "%.6g") << "}\n";
-  };
-  group("armature_scale", v.armature_scale, 1.0);
-  group("joint_friction_scale", v.joint_friction_scale, 1.0);
-  group("backlash_rad", v.backlash_rad, 0.0);
-  group("servo_strength_scale", v.servo_strength_scale, 1.0);
-  std::string offsets;
-  for (int j = 0; j < kNumLolaJoints; ++j) {
-    if (v.joint_offset_rad[j] != 0.0) {
-      offsets += std::string(offsets.empty() ? "" : ", ") + JointName(Joint(j)) + ": " +
-                 Num(v.joint_offset_rad[j], "%.6f");
-    }
-  }
-  if (!offsets.empty()) y << "  joint_offset_rad: {" << offsets << "}\n";
-  if (v.imu_angle_bias_rad[0] != 0.0 || v.imu_angle_bias_rad[1] != 0.0) {
-    y << "  imu_angle_bias_rad: [" << Num(v.imu_angle_bias_rad[0], "%.6f") << ", "
-      << Num(v.imu_angle_bias_rad[1], "%.6f") << "]\n";
-  }
-  if (v.extra_latency_s != 0.0)
-    y << "  extra_latency_s: " << Num(v.extra_latency_s, "%.4f") << "\n";
-  return y.str();
+  return "# Fitted by lipmwalk-sysid (doc/sysid.md): the fields of a robot_variation map. In a\n"
+         "# scenario: robot_variation: {profile: PATH/robot_variation.yaml}\n" +
+         sim::FormatRobotVariationYaml(v);
 }
 
 namespace {

@@ -22,9 +22,11 @@
 //      whole physics steps, then the leg servos' armature, friction, backlash and strength scales
 //      (one value per parameter for all leg joints) by a bounded Nelder-Mead on the residual,
 //      then the delay again around its value;
-//   2. free base (standing, walking): the leg joints' encoder offsets and the IMU's mount tilt by
+//   2. every log, fixed and free base: the leg joints' encoder offsets and the IMU's mount tilt by
 //      Gauss-Newton with finite differences and a Gaussian prior (offset_prior_std), the servo
-//      parameters held at stage 1's values.
+//      parameters and the delay held at stage 1's values. A fixed-base log contributes its joint
+//      angles only (a robot held by hand has no known torso orientation), a free-base log also
+//      its torso angles and FSRs.
 #pragma once
 
 #include <array>
@@ -121,6 +123,8 @@ std::vector<double> ResidualVector(const record::Record& rec, const Replay& r,
 struct FitOptions {
   ReplayOptions replay;        ///< fixed_base and cycle_s are set per log
   int max_latency_steps = 10;  ///< stage 1 grid: 0 .. this many physics steps
+  bool fit_servo = true;       ///< stage 1b (AirParameters)
+  bool fit_offsets = true;     ///< stage 2 (FloorParameters)
   int nelder_mead_evaluations = 120;
   int gauss_newton_iterations = 4;
   double offset_prior_std = 0.03;  ///< [rad] prior on every offset and the IMU tilt
@@ -158,7 +162,7 @@ struct Log {
   bool fixed_base = true;
 };
 
-/// Fits stage 1 on every fixed-base log, stage 2 on every free-base log (either may be absent).
+/// Fits stage 1 on the fixed-base logs (skipped without one), stage 2 on all logs.
 FitResult Fit(const std::vector<Log>& logs, const FitOptions& o);
 
 /// The residual of a log replayed on a variation (prediction check of a held-out log).
@@ -170,7 +174,9 @@ bool IsFixedBase(const record::Record& rec, const std::string& name, const std::
 /// The cycle of a record: its `cycle_s` metadata, else the median row interval, else 0.012 s.
 double CycleOf(const record::Record& rec);
 
-/// The fitted variation's YAML: a `robot_variation:` map with the fitted fields.
+/// The fitted variation's YAML: the fields of a `robot_variation` map
+/// (sim::FormatRobotVariationYaml, readable by sim::LoadRobotVariationFile and as a scenario's
+/// `robot_variation: {profile: FILE}`).
 std::string VariationYaml(const sim::RobotVariation& v);
 /// fit.json and fit.md texts.
 std::string FitJson(const FitResult& r,
