@@ -1,2 +1,102 @@
+// The fit's recovery, simulator to simulator (doc/sysid.md): logs recorded from a simulated robot
+// with hidden non-default parameters, the fit of them, the fitted simulator's prediction of a
+// held-out log. Full-length logs (16 s in the air, 8 s on the floor, 8 s held out): label eval.
 #include <gtest/gtest.h>
-TEST(SysidRecoveryTest, Placeholder) { GTEST_SKIP() << "written once the servo lands"; }
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "sim/runner.h"
+#include "sim/scenario.h"
+#include "sysid/sysid.h"
+
+namespace lipmwalk::sysid {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string SourceDir() {
+  const char* s = std::getenv("LIPMWALK_SOURCE_DIR");
+  return s != nullptr ? s : ".";
+}
+
+// The hidden robot.
+sim::RobotVariation Hidden() {
+  sim::RobotVariation h;
+  h.extra_latency_s = 0.006;  // 3 physics steps
+  h.joint_offset_rad[Index(Joint::kLHipRoll)] = 0.026;
+  h.joint_offset_rad[Index(Joint::kLAnklePitch)] = -0.020;
+  h.joint_offset_rad[Index(Joint::kRKneePitch)] = 0.012;
+  h.imu_angle_bias_rad = {0.010, -0.006};
+  h.name = "hidden";
+  return h;
+}
+
+// A log of scenarios/sysid/NAME.yaml on the hidden robot. The sensor noise is the default's,
+// except the IMU angle bias drawn per run (angle_bias_std): over one log it cannot be told from
+// the IMU's mount tilt, which is what the fit looks for (doc/sysid.md).
+Log Record(const std::string& name, const sim::RobotVariation& v, const fs::path& dir) {
+  sim::Scenario s = sim::LoadScenario(SourceDir() + "/scenarios/sysid/" + name + ".yaml");
+  s.variation = v;
+  s.noise.angle_bias_std = 0.0;
+  sim::RunOptions o;
+  o.write_files = false;
+  o.record_path = (dir / (name + ".csv")).string();
+  const sim::RunResult r = sim::RunScenario(s, o);
+  EXPECT_FALSE(r.fell) << name;
+  Log log;
+  log.name = name;
+  log.rec = record::ReadRecord(o.record_path);
+  log.fixed_base = IsFixedBase(log.rec, name, "");
+  return log;
+}
+
+TEST(SysidRecoveryTest, FitRecoversTheHiddenRobotAndPredictsAHeldOutWalk) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lipmwalk_sysid_recovery_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const sim::RobotVariation hidden = Hidden();
+  const Log air = Record("air_excite", hidden, dir);
+  const Log floor = Record("stand_walk", hidden, dir);
+  const Log heldout = Record("heldout_walk", hidden, dir);
+  fs::remove_all(dir);
+  ASSERT_TRUE(air.fixed_base);
+  ASSERT_FALSE(floor.fixed_base);
+
+  FitOptions o;
+  o.log = [](const std::string& s) { std::printf("%s\n", s.c_str()); };
+  const FitResult fit = Fit({air, floor}, o);
+  const sim::RobotVariation& v = fit.variation;
+  std::printf("%s", FitMarkdown(fit, {}, {}).c_str());
+
+  // the delay: exact (whole physics steps; one step off shifts every response by 2 ms, several
+  // times the encoder's quantisation at the excitation's joint speeds)
+  EXPECT_NEAR(v.extra_latency_s, hidden.extra_latency_s, 1e-9);
+  // the offsets: 1 mrad (two thirds of an encoder step, 1.53 mrad)
+  for (int j : LegJoints()) {
+    EXPECT_NEAR(v.joint_offset_rad[j], hidden.joint_offset_rad[j], 1e-3) << JointName(Joint(j));
+  }
+  // the IMU tilt: 2 mrad (the torso angles' noise is 2 mrad per cycle; the FSRs and the joints
+  // pin the legs' part, so what remains of the torso angles is the tilt)
+  EXPECT_NEAR(v.imu_angle_bias_rad[0], hidden.imu_angle_bias_rad[0], 2e-3);
+  EXPECT_NEAR(v.imu_angle_bias_rad[1], hidden.imu_angle_bias_rad[1], 2e-3);
+
+  // the held-out walk, which the fit never saw: predicted clearly better by the fitted simulator
+  const Residual nominal = Predict(heldout, sim::RobotVariation{}, o);
+  const Residual fitted = Predict(heldout, v, o);
+  std::printf(
+      "held-out walk: legs %.3f -> %.3f mrad, torso angles %.3f -> %.3f mrad, FSRs %.3f "
+      "-> %.3f kg\n",
+      1e3 * nominal.legs_rad, 1e3 * fitted.legs_rad, 1e3 * nominal.torso_angles_rad,
+      1e3 * fitted.torso_angles_rad, nominal.fsr_kg, fitted.fsr_kg);
+  EXPECT_LT(fitted.legs_rad, 0.25 * nominal.legs_rad);
+  EXPECT_LT(fitted.torso_angles_rad, 0.5 * nominal.torso_angles_rad);
+  EXPECT_LT(fitted.fsr_kg, 0.5 * nominal.fsr_kg);
+}
+
+}  // namespace
+}  // namespace lipmwalk::sysid
