@@ -1,11 +1,10 @@
 #include "sim/sim_record.h"
 
 #include <cstdio>
-#include <limits>
 
 namespace lipmwalk::sim {
 
-void FillRecordRow(const SensorFrame& frame, const MotionOutput& out, const Simulator& /*sim*/,
+void FillRecordRow(const SensorFrame& frame, const MotionOutput& out, const Simulator& sim,
                    record::CycleRow* row) {
   row->time_s = frame.time;
   row->target = out.joint_target;
@@ -15,8 +14,8 @@ void FillRecordRow(const SensorFrame& frame, const MotionOutput& out, const Simu
   row->gyroscope = frame.gyroscope;
   row->torso_angles = frame.torso_angles;
   row->fsr = frame.fsr;
-  row->current_a.fill(std::numeric_limits<double>::quiet_NaN());
-  row->temperature_c.fill(std::numeric_limits<double>::quiet_NaN());
+  row->current_a = sim.joint_current_a();
+  row->temperature_c = sim.joint_temperature_c();
 }
 
 std::vector<std::pair<std::string, std::string>> SimRecordMetadata(const Scenario& scenario) {

@@ -4,7 +4,8 @@
 //
 // Row k holds the frame the controller got at cycle k (its time stamp, delayed and noisy as on
 // the robot) and the controller's output of cycle k (targets, stiffness). Currents and
-// temperatures: NaN while the Simulator models neither (no motor current or thermal model yet).
+// temperatures: Simulator::joint_current_a (the mean |current| over the last simulated cycle) and
+// joint_temperature_c (the windings), as they are at t_k: not delayed like the frame.
 #pragma once
 
 #include <string>

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/controller_factory.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 
@@ -17,8 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // RunOptions::record_path: one row per cycle with the frame the controller got and its output,
-// bit for bit up to the 9 significant digits of the file; NaN currents and temperatures (no motor
-// model); the metadata say where it came from.
+// bit for bit up to the 9 significant digits of the file; the simulator's currents and winding
+// temperatures at the cycle; the metadata say where it came from.
 GTEST_TEST(SimRecordTest, RecordHoldsTheFramesAndTheOutputsOfTheRun) {
   const Scenario scenario = ParseScenario(
       "controller: walk\nduration_s: 1.2\nseed: 4\nnoise: default\ncommands:\n"
@@ -35,6 +36,20 @@ GTEST_TEST(SimRecordTest, RecordHoldsTheFramesAndTheOutputsOfTheRun) {
     frames.push_back(*c.frame);
     outputs.push_back(*c.output);
   };
+  // the currents and temperatures at each cycle: the same run again, its simulator stepped here
+  std::vector<LolaJointArray> currents, temperatures;
+  {
+    Simulator sim(MakeSimOptions(scenario));
+    ControllerSetup setup = MakeController(scenario, sim);
+    sim.Reset(setup.initial_posture, setup.initial_stiffness);
+    MotionOutput out;
+    for (int k = 0; k < 100; ++k) {
+      setup.controller->Update(sim.frame(), RequestAt(scenario, sim.time()), &out);
+      currents.push_back(sim.joint_current_a());
+      temperatures.push_back(sim.joint_temperature_c());
+      sim.Step(out.joint_target, out.stiffness);
+    }
+  }
   const RunResult r = RunScenario(scenario, o);
   const record::Record rec = record::ReadRecord(file.string());
   fs::remove(file);
@@ -53,8 +68,8 @@ GTEST_TEST(SimRecordTest, RecordHoldsTheFramesAndTheOutputsOfTheRun) {
       EXPECT_TRUE(near(row.target[j], outputs[k].joint_target[j])) << k << " " << j;
       EXPECT_TRUE(near(row.stiffness[j], outputs[k].stiffness[j]));
       EXPECT_TRUE(near(row.measured[j], frames[k].joint_position[j]));
-      EXPECT_TRUE(std::isnan(row.current_a[j]));
-      EXPECT_TRUE(std::isnan(row.temperature_c[j]));
+      EXPECT_TRUE(near(row.current_a[j], currents[k][j])) << k << " " << j;
+      EXPECT_TRUE(near(row.temperature_c[j], temperatures[k][j]));
     }
     for (int i = 0; i < 3; ++i) {
       EXPECT_TRUE(near(row.accelerometer[i], frames[k].accelerometer[i]));
@@ -63,6 +78,9 @@ GTEST_TEST(SimRecordTest, RecordHoldsTheFramesAndTheOutputsOfTheRun) {
     for (int i = 0; i < 2; ++i) EXPECT_TRUE(near(row.torso_angles[i], frames[k].torso_angles[i]));
     for (int i = 0; i < 8; ++i) EXPECT_TRUE(near(row.fsr[i], frames[k].fsr[i]));
   }
+  // the knee carries the robot: a current flows, and the winding is above zero Celsius
+  EXPECT_GT(rec.rows.back().current_a[Index(Joint::kLKneePitch)], 0.01);
+  EXPECT_GT(rec.rows.back().temperature_c[Index(Joint::kLKneePitch)], 10.0);
   // the walk started: the knee targets move
   EXPECT_NE(rec.rows.back().target[Index(Joint::kLKneePitch)],
             rec.rows.front().target[Index(Joint::kLKneePitch)]);

@@ -70,7 +70,8 @@ TEST(SysidTest, ParametersSetAndReadTheirFields) {
 
 // The replay runs the same simulator on the same commands: a noise-free record of the nominal
 // robot comes back to the digits of the file; with the default noise (12-bit encoders, step
-// 2 pi / 4096 = 1.53 mrad) the residual is the quantisation's RMS, step / sqrt(12) = 0.44 mrad.
+// 2 pi / 4096 = 1.53 mrad) the residual is about the quantisation's RMS, step / sqrt(12) =
+// 0.44 mrad.
 TEST(SysidTest, ReplayReproducesTheRecordOfTheSameRobot) {
   TempDir dir("replay");
   const record::Record clean = Simulate(kAir, sim::RobotVariation{}, dir.path / "clean.csv");
@@ -80,32 +81,47 @@ TEST(SysidTest, ReplayReproducesTheRecordOfTheSameRobot) {
   const record::Record noisy = Simulate(kAirNoisy, sim::RobotVariation{}, dir.path / "noisy.csv");
   const Residual r1 = Predict(AirLog(noisy), sim::RobotVariation{}, FitOptions{});
   const double quantisation = 2.0 * 3.14159265358979 / 4096.0 / std::sqrt(12.0);
-  EXPECT_NEAR(r1.legs_rad, quantisation, 0.1 * quantisation);
+  // 25 %: the friction holds joints still for many cycles, so the rounding errors are fewer
+  // independent draws than rows
+  EXPECT_NEAR(r1.legs_rad, quantisation, 0.25 * quantisation);
 }
 
-// A delay of 3 physics steps (6 ms) and two encoder offsets: the nominal replay misses them by
-// mrads; the fit (delay grid, Gauss-Newton on the offsets) finds the delay exactly (whole steps)
-// and the offsets to 1 mrad on a noise-free record.
-TEST(SysidTest, ShortFitFindsTheDelayAndTheOffsets) {
+// A delay of 3 physics steps (6 ms) in the air: the nominal replay misses it by mrads; the grid
+// finds it exactly (whole steps), and the replay is then exact again (noise-free record).
+TEST(SysidTest, ShortFitFindsTheDelayInTheAir) {
   TempDir dir("fit");
   sim::RobotVariation hidden;
   hidden.extra_latency_s = 0.006;
-  hidden.joint_offset_rad[Index(Joint::kLHipRoll)] = 0.026;
-  hidden.joint_offset_rad[Index(Joint::kRAnklePitch)] = -0.015;
   const record::Record rec = Simulate(kAir, hidden, dir.path / "air.csv");
   FitOptions o;
   o.fit_servo = false;
+  o.fit_offsets = false;
   o.max_latency_steps = 6;
-  o.gauss_newton_iterations = 2;
   const FitResult fit = Fit({AirLog(rec)}, o);
   EXPECT_NEAR(fit.variation.extra_latency_s, 0.006, 1e-12);
-  for (int j : LegJoints()) {
-    EXPECT_NEAR(fit.variation.joint_offset_rad[j], hidden.joint_offset_rad[j], 1e-3)
-        << JointName(Joint(j));
-  }
-  ASSERT_EQ(fit.stages.size(), 2u);
+  ASSERT_EQ(fit.stages.size(), 1u);
   EXPECT_GT(fit.stages[0].before.legs_rad, 5e-3);
-  EXPECT_LT(fit.stages[1].after.legs_rad, 1e-4);
+  EXPECT_LT(fit.stages[0].after.legs_rad, 1e-6);
+}
+
+// An encoder offset on a standing robot. The servo closes its loop on the encoder, so the joint
+// settles 26 mrad off and the readings still show the target: only the torso angles and the FSRs
+// see it. They see the leg's tilt, which the hip roll and the ankle roll (parallel axes in the
+// stand posture) make together: the fit pins their sum (to 3 mrad here), not the split, which the
+// prior decides (doc/sysid.md, identifiability).
+TEST(SysidTest, StandingShowsTheSumOfTheOffsetsAlongALeg) {
+  TempDir dir("stand");
+  sim::RobotVariation hidden;
+  hidden.joint_offset_rad[Index(Joint::kLHipRoll)] = 0.026;
+  const record::Record rec =
+      Simulate("controller: stand\nduration_s: 3\nnoise: none\n", hidden, dir.path / "s.csv");
+  FitOptions o;
+  const FitResult fit = Fit({Log{"stand", rec, false}}, o);
+  const LolaJointArray& x = fit.variation.joint_offset_rad;
+  EXPECT_NEAR(x[Index(Joint::kLHipRoll)] + x[Index(Joint::kLAnkleRoll)], 0.026, 3e-3);
+  ASSERT_EQ(fit.stages.size(), 1u);
+  std::printf("%s", FitMarkdown(fit, {}, {}).c_str());
+  EXPECT_LT(fit.stages[0].after.fsr_kg, 0.1 * fit.stages[0].before.fsr_kg);
 }
 
 TEST(SysidTest, VariationYamlReadsBackAsAProfile) {
