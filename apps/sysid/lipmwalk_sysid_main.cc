@@ -1,4 +1,4 @@
-// lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... [--evaluations N]
+// lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... [--iterations N]
 //                [--no-servo] [--no-offsets] [--quiet]
 //
 // Fits the simulated robot's servo and variation parameters to cycle records (doc/record.md;
@@ -8,7 +8,8 @@
 // on the floor (`# base: free`) fit the encoder offsets and the IMU tilt. --base gives the base of
 // records that do not say (a robot's record does not). --heldout LOG: a record that is not
 // fitted, only predicted with the nominal and the fitted robot. --no-servo / --no-offsets leave
-// out the servo scales (stage 1b) / the offsets and IMU tilt (stage 2).
+// out the servo scales (stage 1b) / the offsets and IMU tilt (stage 2). --predict FILE fits
+// nothing: it prints each record's residual on the nominal robot and on the robot_variation FILE.
 //
 // Writes DIR/robot_variation.yaml (a scenario's `robot_variation` map), DIR/fit.json and
 // DIR/fit.md (the fitted values, the residual RMS before and after per joint group).
@@ -29,7 +30,7 @@ int Usage(const char* why) {
   std::fprintf(stderr,
                "lipmwalk-sysid: %s\n"
                "usage: lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... "
-               "[--evaluations N] [--no-servo] [--no-offsets] [--quiet]\n",
+               "[--iterations N] [--no-servo] [--no-offsets] [--predict FILE] [--quiet]\n",
                why);
   return 2;
 }
@@ -45,13 +46,14 @@ bool WriteFile(const std::string& path, const std::string& text) {
 int main(int argc, char** argv) {
   using namespace lipmwalk;
   std::vector<std::string> fit_paths, heldout_paths;
-  std::string out_dir, base_fallback;
+  std::string out_dir, base_fallback, predict_path;
   bool quiet = false;
   sysid::FitOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (arg == "--out" || arg == "--base" || arg == "--heldout" || arg == "--evaluations") {
+    if (arg == "--out" || arg == "--base" || arg == "--heldout" || arg == "--iterations" ||
+        arg == "--predict") {
       const char* v = value();
       if (v == nullptr) return Usage((arg + " needs a value").c_str());
       if (arg == "--out") {
@@ -61,13 +63,15 @@ int main(int argc, char** argv) {
         if (base_fallback != "fixed" && base_fallback != "free") {
           return Usage("--base is fixed or free");
         }
+      } else if (arg == "--predict") {
+        predict_path = v;
       } else if (arg == "--heldout") {
         heldout_paths.push_back(v);
       } else {
         char* end = nullptr;
         const long n = std::strtol(v, &end, 10);
-        if (*end != '\0' || n < 10) return Usage("--evaluations needs a count >= 10");
-        options.nelder_mead_evaluations = static_cast<int>(n);
+        if (*end != '\0' || n < 1) return Usage("--iterations needs a count >= 1");
+        options.servo_iterations = static_cast<int>(n);
       }
     } else if (arg == "--no-servo") {
       options.fit_servo = false;
@@ -85,7 +89,7 @@ int main(int argc, char** argv) {
     }
   }
   if (fit_paths.empty()) return Usage("no record given");
-  if (out_dir.empty()) return Usage("--out DIR is required");
+  if (out_dir.empty() && predict_path.empty()) return Usage("--out DIR is required");
 
   const auto load = [&](const std::string& path) {
     sysid::Log log;
@@ -102,6 +106,30 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lipmwalk-sysid: %s\n", e.what());
     return 2;
+  }
+  if (!predict_path.empty()) {
+    // no fit: the residual of every record on the nominal robot and on the given one
+    try {
+      const sim::RobotVariation v =
+          sim::LoadRobotVariationFile(predict_path, sim::DefaultProfileDir());
+      for (const sysid::Log& l : logs) {
+        for (const auto& [label, var] :
+             {std::pair<const char*, const sim::RobotVariation*>{"nominal", nullptr},
+              {"given", &v}}) {
+          const sysid::Residual r =
+              sysid::Predict(l, var != nullptr ? *var : sim::RobotVariation{}, options);
+          std::printf(
+              "%s, %s robot: cost %.4g, legs %.3f mrad (left %.3f, right %.3f), torso "
+              "angles %.3f mrad, FSRs %.4f kg\n",
+              l.name.c_str(), label, r.cost, 1e3 * r.legs_rad, 1e3 * r.left_leg_rad,
+              1e3 * r.right_leg_rad, 1e3 * r.torso_angles_rad, r.fsr_kg);
+        }
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "lipmwalk-sysid: %s\n", e.what());
+      return 2;
+    }
+    return 0;
   }
   if (!quiet) options.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "sim/sensors.h"
@@ -20,95 +21,6 @@ std::string Num(double v, const char* format = "%.6g") {
   char buf[48];
   std::snprintf(buf, sizeof(buf), format, v);
   return buf;
-}
-
-// A bounded Nelder-Mead on u in [0, 1]^n (each parameter scaled to its bounds).
-std::vector<double> NelderMead(const std::function<double(const std::vector<double>&)>& f,
-                               std::vector<double> u0, double step, int max_evaluations,
-                               int* evaluations) {
-  const std::size_t n = u0.size();
-  const auto clamp = [](std::vector<double> u) {
-    for (double& x : u) x = std::clamp(x, 0.0, 1.0);
-    return u;
-  };
-  std::vector<std::vector<double>> s(n + 1, clamp(u0));
-  for (std::size_t i = 0; i < n; ++i) {
-    // step into the box: away from the nearer bound
-    s[i + 1][i] += (s[i + 1][i] + step <= 1.0) ? step : -step;
-  }
-  std::vector<double> fs(n + 1);
-  for (std::size_t i = 0; i <= n; ++i) {
-    fs[i] = f(s[i]);
-    ++*evaluations;
-  }
-  while (*evaluations < max_evaluations) {
-    std::vector<std::size_t> order(n + 1);
-    for (std::size_t i = 0; i <= n; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return fs[a] < fs[b]; });
-    std::vector<std::vector<double>> s2;
-    std::vector<double> f2;
-    for (std::size_t i : order) {
-      s2.push_back(s[i]);
-      f2.push_back(fs[i]);
-    }
-    s = s2;
-    fs = f2;
-    // converged: the simplex is smaller than 1e-4 of every range
-    double size = 0.0;
-    for (std::size_t i = 1; i <= n; ++i) {
-      for (std::size_t k = 0; k < n; ++k) size = std::max(size, std::abs(s[i][k] - s[0][k]));
-    }
-    if (size < 1e-4) break;
-    std::vector<double> c(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = 0; k < n; ++k) c[k] += s[i][k] / n;
-    }
-    const auto along = [&](double t) {
-      std::vector<double> u(n);
-      for (std::size_t k = 0; k < n; ++k) u[k] = c[k] + t * (s[n][k] - c[k]);
-      return clamp(u);
-    };
-    const std::vector<double> xr = along(-1.0);
-    const double fr = f(xr);
-    ++*evaluations;
-    if (fr < fs[0]) {
-      const std::vector<double> xe = along(-2.0);
-      const double fe = f(xe);
-      ++*evaluations;
-      if (fe < fr) {
-        s[n] = xe;
-        fs[n] = fe;
-      } else {
-        s[n] = xr;
-        fs[n] = fr;
-      }
-    } else if (fr < fs[n - 1]) {
-      s[n] = xr;
-      fs[n] = fr;
-    } else {
-      const bool outside = fr < fs[n];
-      const std::vector<double> xc = along(outside ? -0.5 : 0.5);
-      const double fc = f(xc);
-      ++*evaluations;
-      if (fc < std::min(fr, fs[n])) {
-        s[n] = xc;
-        fs[n] = fc;
-      } else {
-        // shrink towards the best
-        for (std::size_t i = 1; i <= n; ++i) {
-          for (std::size_t k = 0; k < n; ++k) s[i][k] = s[0][k] + 0.5 * (s[i][k] - s[0][k]);
-          fs[i] = f(s[i]);
-          ++*evaluations;
-        }
-      }
-    }
-  }
-  std::size_t best = 0;
-  for (std::size_t i = 1; i <= n; ++i) {
-    if (fs[i] < fs[best]) best = i;
-  }
-  return s[best];
 }
 
 ReplayOptions ReplayFor(const Log& log, const FitOptions& o) {
@@ -318,6 +230,75 @@ Residual Predict(const Log& log, const sim::RobotVariation& v, const FitOptions&
   return Evaluate(log.rec, RunReplay(log.rec, v, ReplayFor(log, o)), ResidualFor(log));
 }
 
+namespace {
+
+// Levenberg-Marquardt on r(x) (weighted residuals) plus the prior rows (x - prior) / prior_std,
+// x kept inside [lo, hi]; forward differences with steps h. Returns the solution; *JtJ receives
+// the last Jacobian's normal matrix, prior included (for the posterior).
+struct LmProblem {
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> residual;
+  Eigen::VectorXd lo, hi, h, prior, prior_std;
+};
+
+Eigen::VectorXd LevenbergMarquardt(const LmProblem& p, Eigen::VectorXd x, int iterations,
+                                   const std::function<void(const std::string&)>& say,
+                                   const std::string& what, Eigen::MatrixXd* JtJ_out,
+                                   Eigen::VectorXd* r_out) {
+  const Eigen::Index n = x.size();
+  const auto full = [&](const Eigen::VectorXd& xs) {
+    const Eigen::VectorXd r = p.residual(xs);
+    Eigen::VectorXd out(r.size() + n);
+    out << r, (xs - p.prior).cwiseQuotient(p.prior_std);
+    return out;
+  };
+  const auto clamp = [&](Eigen::VectorXd xs) { return xs.cwiseMax(p.lo).cwiseMin(p.hi); };
+  Eigen::VectorXd r = full(x);
+  Eigen::MatrixXd JtJ = Eigen::MatrixXd::Identity(n, n);
+  double lambda = 1e-3;
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::MatrixXd J(r.size(), n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Eigen::VectorXd xp = x;
+      // step into the box
+      const double h = (x[i] + p.h[i] <= p.hi[i]) ? p.h[i] : -p.h[i];
+      xp[i] += h;
+      J.col(i) = (full(xp) - r) / h;
+    }
+    JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 4 && !improved; ++tries) {
+      Eigen::MatrixXd A = JtJ;
+      A.diagonal() += lambda * JtJ.diagonal();
+      const Eigen::VectorXd xn = clamp(x - A.ldlt().solve(g));
+      const Eigen::VectorXd rn = full(xn);
+      if (rn.squaredNorm() < r.squaredNorm()) {
+        improved = (xn - x).cwiseQuotient(p.h).cwiseAbs().maxCoeff() > 1e-3;
+        x = xn;
+        r = rn;
+        lambda = std::max(1e-6, lambda / 10.0);
+        if (!improved) break;  // converged: the step is a thousandth of a difference step
+        improved = true;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (say) {
+      say(what + ": Levenberg-Marquardt iteration " + std::to_string(it + 1) + ": cost " +
+          Num(r.squaredNorm() / static_cast<double>(r.size())));
+    }
+    if (!improved) break;
+  }
+  if (JtJ_out != nullptr) {
+    JtJ.diagonal() += p.prior_std.cwiseInverse().cwiseAbs2();
+    *JtJ_out = JtJ;
+  }
+  if (r_out != nullptr) *r_out = r;
+  return x;
+}
+
+}  // namespace
+
 FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
   const auto say = [&](const std::string& s) {
     if (o.log) o.log(s);
@@ -325,18 +306,29 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
   FitResult result;
   sim::RobotVariation v;
   const double dt = sim::ModelOptions{}.timestep;
-  std::vector<const Log*> air, floor;
-  for (const Log& l : logs) (l.fixed_base ? air : floor).push_back(&l);
-
-  // the summed cost over a set of logs
+  std::vector<const Log*> air, all;
+  for (const Log& l : logs) {
+    if (l.fixed_base) air.push_back(&l);
+    all.push_back(&l);
+  }
   int evaluations = 0;
-  const auto cost_of = [&](const std::vector<const Log*>& set, const sim::RobotVariation& var) {
-    double c = 0.0;
-    for (const Log* l : set) c += Predict(*l, var, o).cost;
+  // the stacked weighted residuals of a set of logs on a variation
+  const auto residuals = [&](const std::vector<const Log*>& set, const sim::RobotVariation& w) {
+    std::vector<double> r;
+    for (const Log* l : set) {
+      const std::vector<double> rl =
+          ResidualVector(l->rec, RunReplay(l->rec, w, ReplayFor(*l, o)), ResidualFor(*l));
+      r.insert(r.end(), rl.begin(), rl.end());
+    }
     ++evaluations;
-    return c;
+    return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())).eval();
   };
-  const auto report = [&](const char* stage, const Log& l, const sim::RobotVariation& after) {
+  const auto cost_of = [&](const std::vector<const Log*>& set, const sim::RobotVariation& w) {
+    const Eigen::VectorXd r = residuals(set, w);
+    return r.squaredNorm() / static_cast<double>(std::max<Eigen::Index>(1, r.size()));
+  };
+  const auto report = [&](const std::string& stage, const Log& l,
+                          const sim::RobotVariation& after) {
     StageReport s;
     s.stage = stage;
     s.log = l.name;
@@ -344,126 +336,133 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
     s.after = Predict(l, after, o);
     return s;
   };
+  // a parameter set as an LM problem on top of the variation `base`
+  const auto problem = [&](const std::vector<Parameter>& params, const std::vector<const Log*>& set,
+                           const sim::RobotVariation& base, double step_fraction,
+                           double prior_fraction, double step_abs, double prior_abs) {
+    const Eigen::Index n = static_cast<Eigen::Index>(params.size());
+    LmProblem p;
+    p.lo.resize(n);
+    p.hi.resize(n);
+    p.h.resize(n);
+    p.prior.resize(n);
+    p.prior_std.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Parameter& q = params[i];
+      p.lo[i] = q.lo;
+      p.hi[i] = q.hi;
+      p.h[i] = step_abs > 0.0 ? step_abs : step_fraction * (q.hi - q.lo);
+      p.prior[i] = q.nominal;
+      p.prior_std[i] = prior_abs > 0.0 ? prior_abs : prior_fraction * (q.hi - q.lo);
+    }
+    p.residual = [&params, &set, &residuals, base](const Eigen::VectorXd& x) {
+      sim::RobotVariation w = base;
+      for (std::size_t i = 0; i < params.size(); ++i) {
+        Apply(params[i], x[static_cast<Eigen::Index>(i)], &w);
+      }
+      return residuals(set, w);
+    };
+    return p;
+  };
+  const auto apply_all = [](const std::vector<Parameter>& params, const Eigen::VectorXd& x,
+                            sim::RobotVariation* w) {
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      Apply(params[i], x[static_cast<Eigen::Index>(i)], w);
+    }
+  };
 
-  if (!air.empty()) {
-    // 1a. the delay, on the nominal servo
+  const auto latency_search = [&](const sim::RobotVariation& base) {
     int best_steps = 0;
     double best = std::numeric_limits<double>::infinity();
-    const auto latency_search = [&](int from, int to) {
-      for (int n = std::max(0, from); n <= std::min(to, o.max_latency_steps); ++n) {
+    for (int n = 0; n <= o.max_latency_steps; ++n) {
+      sim::RobotVariation w = base;
+      w.extra_latency_s = n * dt;
+      const double c = cost_of(air, w);
+      say("air: latency " + std::to_string(n) + " steps: cost " + Num(c));
+      if (c < best) {
+        best = c;
+        best_steps = n;
+      }
+    }
+    return best_steps;
+  };
+  const std::vector<Parameter> servo = o.fit_servo ? AirParameters() : std::vector<Parameter>{};
+  const std::vector<Parameter> offsets = FloorParameters();
+  Eigen::VectorXd xs(static_cast<Eigen::Index>(servo.size()));
+  for (std::size_t i = 0; i < servo.size(); ++i)
+    xs[static_cast<Eigen::Index>(i)] = servo[i].nominal;
+  Eigen::VectorXd xo = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(offsets.size()));
+  Eigen::MatrixXd JtJ;
+  Eigen::VectorXd r_offsets;
+  int steps = 0;
+  // the stages alternate: with backlash the encoder offsets show in the air (the gravity torque
+  // of a leg hanging near its vertical picks the side of the dead band), so the servo is fitted
+  // again once the offsets are known
+  for (int round = 0; round < o.rounds; ++round) {
+    if (!air.empty()) {
+      // 1. the profile over the delay: the servo fitted at each delay (a slow servo looks like a
+      // delay), warm-started from the neighbouring delay's fit, walking downhill in both
+      // directions from the start (round 0: the nominal servo's best delay on a grid) until the
+      // cost rises
+      const int start = round == 0 ? latency_search(v) : steps;
+      std::map<int, std::pair<double, Eigen::VectorXd>> profile;
+      const auto fit_at = [&](int n, const Eigen::VectorXd& x0) {
         sim::RobotVariation w = v;
         w.extra_latency_s = n * dt;
+        Eigen::VectorXd x = x0;
+        if (!servo.empty()) {
+          const LmProblem p = problem(servo, air, w, 0.01, 1.0, 0.0, 0.0);
+          x = LevenbergMarquardt(p, x0, o.servo_iterations, say,
+                                 "air, latency " + std::to_string(n), nullptr, nullptr);
+        }
+        apply_all(servo, x, &w);
         const double c = cost_of(air, w);
-        say("air: latency " + std::to_string(n) + " steps: cost " + Num(c));
-        if (c < best) {
-          best = c;
-          best_steps = n;
+        say("air: latency " + std::to_string(n) + " steps, servo fitted: cost " + Num(c));
+        profile[n] = {c, x};
+        return c;
+      };
+      fit_at(start, xs);
+      for (int dir : {-1, 1}) {
+        for (int n = start + dir; n >= 0 && n <= o.max_latency_steps; n += dir) {
+          const double c = fit_at(n, profile[n - dir].second);
+          if (c >= profile[n - dir].first) break;
         }
       }
-      v.extra_latency_s = best_steps * dt;
-    };
-    latency_search(0, o.max_latency_steps);
-    // 1b. the servo, at that delay
-    const std::vector<Parameter> params = o.fit_servo ? AirParameters() : std::vector<Parameter>{};
-    std::vector<double> u0;
-    for (const Parameter& p : params) u0.push_back((p.nominal - p.lo) / (p.hi - p.lo));
-    const auto to_variation = [&](const std::vector<double>& u) {
-      sim::RobotVariation w = v;
-      for (std::size_t i = 0; i < params.size(); ++i) {
-        Apply(params[i], params[i].lo + u[i] * (params[i].hi - params[i].lo), &w);
+      steps = start;
+      for (const auto& [n, entry] : profile) {
+        if (entry.first < profile[steps].first) steps = n;
       }
-      return w;
-    };
-    int nm_evaluations = 0;
-    const std::vector<double> u = params.empty()
-                                      ? std::vector<double>{}
-                                      : NelderMead(
-                                            [&](const std::vector<double>& x) {
-                                              const double c = cost_of(air, to_variation(x));
-                                              return c;
-                                            },
-                                            u0, 0.15, o.nelder_mead_evaluations, &nm_evaluations);
-    v = to_variation(u);
-    say("air: servo after " + std::to_string(nm_evaluations) + " evaluations");
-    // 1c. the delay again, on the fitted servo
-    best = std::numeric_limits<double>::infinity();
-    latency_search(best_steps - 1, best_steps + 1);
-    for (const Log* l : air) {
-      StageReport s = report("air", *l, v);
-      for (const Parameter& p : params) s.values.push_back({p.name, p.nominal, Value(p, v), -1.0});
-      s.values.push_back({"extra_latency_s", 0.0, v.extra_latency_s, -1.0});
-      s.evaluations = evaluations;
-      result.stages.push_back(s);
+      xs = profile[steps].second;
+      apply_all(servo, xs, &v);
+      v.extra_latency_s = steps * dt;
+    }
+    // 2. the offsets and the IMU tilt on every log: fixed-base logs through the gravity torque,
+    // floor logs also through the torso angles and the FSRs
+    if (o.fit_offsets && !all.empty()) {
+      const LmProblem p = problem(offsets, all, v, 0.0, 0.0, o.offset_step, o.offset_prior_std);
+      xo = LevenbergMarquardt(p, xo, o.gauss_newton_iterations, say, "offsets", &JtJ, &r_offsets);
+      apply_all(offsets, xo, &v);
     }
   }
 
-  // 2. on every log: fixed-base logs see the offsets through the gravity torque (weakly), floor
-  // logs through the torso angles and the FSRs
-  floor.clear();
-  for (const Log& l : logs) floor.push_back(&l);
-  if (!floor.empty() && o.fit_offsets) {
-    // 2. offsets and IMU tilt by Gauss-Newton with a Gaussian prior
-    const std::vector<Parameter> params = FloorParameters();
-    const int n = static_cast<int>(params.size());
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-    const auto to_variation = [&](const Eigen::VectorXd& xs) {
-      sim::RobotVariation w = v;
-      for (int i = 0; i < n; ++i)
-        Apply(params[i], std::clamp(xs[i], params[i].lo, params[i].hi), &w);
-      return w;
-    };
-    const auto residuals = [&](const Eigen::VectorXd& xs) {
-      std::vector<double> r;
-      const sim::RobotVariation w = to_variation(xs);
-      for (const Log* l : floor) {
-        const std::vector<double> rl =
-            ResidualVector(l->rec, RunReplay(l->rec, w, ReplayFor(*l, o)), ResidualFor(*l));
-        r.insert(r.end(), rl.begin(), rl.end());
-      }
-      ++evaluations;
-      Eigen::VectorXd out(static_cast<Eigen::Index>(r.size()) + n);
-      for (std::size_t i = 0; i < r.size(); ++i) out[static_cast<Eigen::Index>(i)] = r[i];
-      out.tail(n) = xs / o.offset_prior_std;  // the prior
-      return out;
-    };
-    Eigen::VectorXd r = residuals(x);
-    Eigen::MatrixXd JtJ = Eigen::MatrixXd::Identity(n, n);
-    for (int it = 0; it < o.gauss_newton_iterations; ++it) {
-      Eigen::MatrixXd J(r.size(), n);
-      for (int i = 0; i < n; ++i) {
-        Eigen::VectorXd xp = x;
-        xp[i] += o.offset_step;
-        J.col(i) = (residuals(xp) - r) / o.offset_step;
-      }
-      JtJ = J.transpose() * J;
-      const Eigen::VectorXd dx = -JtJ.ldlt().solve(J.transpose() * r);
-      // halve the step until the cost falls
-      double t = 1.0;
-      bool improved = false;
-      for (int h = 0; h < 4; ++h, t *= 0.5) {
-        const Eigen::VectorXd xn = x + t * dx;
-        const Eigen::VectorXd rn = residuals(xn);
-        if (rn.squaredNorm() < r.squaredNorm()) {
-          x = xn;
-          r = rn;
-          improved = true;
-          break;
-        }
-      }
-      say("floor: Gauss-Newton iteration " + std::to_string(it + 1) + ": cost " +
-          Num(r.squaredNorm() / static_cast<double>(r.size())));
-      if (!improved || (t * dx).norm() < 1e-5) break;
-    }
-    v = to_variation(x);
-    // the posterior: the residuals' noise scale is the fit's own (reduced chi-square)
-    const double dof = std::max(1.0, static_cast<double>(r.size() - n));
-    const double sigma2 = r.squaredNorm() / dof;
-    const Eigen::MatrixXd cov = JtJ.inverse() * sigma2;
-    for (const Log* l : floor) {
+  for (const Log* l : air) {
+    StageReport s = report("air", *l, v);
+    for (const Parameter& q : servo) s.values.push_back({q.name, q.nominal, Value(q, v), -1.0});
+    s.values.push_back({"extra_latency_s", 0.0, v.extra_latency_s, -1.0});
+    s.evaluations = evaluations;
+    result.stages.push_back(s);
+  }
+  if (o.fit_offsets && !all.empty()) {
+    // the posterior, with the residuals' scale taken from the fit itself (reduced chi-square):
+    // a lower bound, since the residuals are correlated in time
+    const double dof = std::max(1.0, static_cast<double>(r_offsets.size() - xo.size()));
+    const Eigen::MatrixXd cov = JtJ.inverse() * (r_offsets.squaredNorm() / dof);
+    for (const Log* l : all) {
       StageReport s = report(l->fixed_base ? "offsets (air log)" : "offsets (floor log)", *l, v);
-      for (int i = 0; i < n; ++i) {
-        s.values.push_back({params[i].name, params[i].nominal, Value(params[i], v),
-                            std::sqrt(std::max(0.0, cov(i, i)))});
+      for (std::size_t i = 0; i < offsets.size(); ++i) {
+        const Eigen::Index k = static_cast<Eigen::Index>(i);
+        s.values.push_back({offsets[i].name, offsets[i].nominal, Value(offsets[i], v),
+                            std::sqrt(std::max(0.0, cov(k, k)))});
       }
       s.evaluations = evaluations;
       result.stages.push_back(s);

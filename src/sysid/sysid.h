@@ -17,13 +17,16 @@
 // Gaussian noise). Reported as the unweighted RMS per group: left leg, right leg [rad], torso
 // angles [rad], FSRs [kg].
 //
-// Fit. Two stages, each on the parameters its log identifies (doc/sysid.md):
+// Fit. Two stages, each on the parameters its log identifies (doc/sysid.md), alternated `rounds`
+// times (each warm-started from the other's last values):
 //   1. fixed base (robot held in the air, record::ExcitationTargets): the delay by a grid over
 //      whole physics steps, then the leg servos' armature, friction, backlash and strength scales
-//      (one value per parameter for all leg joints) by a bounded Nelder-Mead on the residual,
-//      then the delay again around its value;
+//      (one value per parameter for all leg joints) by Levenberg-Marquardt (forward differences
+//      of 1 % of each range, a weak prior of one range around the nominal value) at each delay
+//      of a profile that walks from the nominal servo's best delay downhill in both directions
+//      (a slow servo looks like a delay, so the servo must be fitted at each delay);
 //   2. every log, fixed and free base: the leg joints' encoder offsets and the IMU's mount tilt by
-//      Gauss-Newton with finite differences and a Gaussian prior (offset_prior_std), the servo
+//      Levenberg-Marquardt with a Gaussian prior (offset_prior_std), the servo
 //      parameters and the delay held at stage 1's values. A fixed-base log contributes its joint
 //      angles only (a robot held by hand has no known torso orientation), a free-base log also
 //      its torso angles and FSRs.
@@ -121,14 +124,15 @@ std::vector<double> ResidualVector(const record::Record& rec, const Replay& r,
                                    const ResidualOptions& o);
 
 struct FitOptions {
-  ReplayOptions replay;        ///< fixed_base and cycle_s are set per log
-  int max_latency_steps = 10;  ///< stage 1 grid: 0 .. this many physics steps
-  bool fit_servo = true;       ///< stage 1b (AirParameters)
-  bool fit_offsets = true;     ///< stage 2 (FloorParameters)
-  int nelder_mead_evaluations = 120;
-  int gauss_newton_iterations = 4;
-  double offset_prior_std = 0.03;  ///< [rad] prior on every offset and the IMU tilt
-  double offset_step = 0.002;      ///< finite-difference step [rad]
+  ReplayOptions replay;             ///< fixed_base and cycle_s are set per log
+  int max_latency_steps = 10;       ///< stage 1 grid: 0 .. this many physics steps
+  bool fit_servo = true;            ///< stage 1b (AirParameters)
+  bool fit_offsets = true;          ///< stage 2 (FloorParameters)
+  int servo_iterations = 8;         ///< stage 1: Levenberg-Marquardt iterations per delay
+  int rounds = 2;                   ///< stages 1 and 2 alternated this often
+  int gauss_newton_iterations = 6;  ///< stage 2: Levenberg-Marquardt iterations
+  double offset_prior_std = 0.03;   ///< [rad] prior on every offset and the IMU tilt
+  double offset_step = 0.002;       ///< finite-difference step [rad]
   /// Progress lines (may be empty).
   std::function<void(const std::string&)> log;
 };
