@@ -338,8 +338,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
   };
   // a parameter set as an LM problem on top of the variation `base`
   const auto problem = [&](const std::vector<Parameter>& params, const std::vector<const Log*>& set,
-                           const sim::RobotVariation& base, double step_fraction,
-                           double prior_fraction, double step_abs, double prior_abs) {
+                           const sim::RobotVariation& base) {
     const Eigen::Index n = static_cast<Eigen::Index>(params.size());
     LmProblem p;
     p.lo.resize(n);
@@ -349,11 +348,14 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
     p.prior_std.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const Parameter& q = params[i];
+      const bool angle = q.field == Field::kJointOffset || q.field == Field::kImuBias;
       p.lo[i] = q.lo;
       p.hi[i] = q.hi;
-      p.h[i] = step_abs > 0.0 ? step_abs : step_fraction * (q.hi - q.lo);
+      // the servo: differences of 1 % of the range, a weak prior of one range; the angles: the
+      // offset step and the offset prior
+      p.h[i] = angle ? o.offset_step : 0.01 * (q.hi - q.lo);
       p.prior[i] = q.nominal;
-      p.prior_std[i] = prior_abs > 0.0 ? prior_abs : prior_fraction * (q.hi - q.lo);
+      p.prior_std[i] = angle ? o.offset_prior_std : (q.hi - q.lo);
     }
     p.residual = [&params, &set, &residuals, base](const Eigen::VectorXd& x) {
       sim::RobotVariation w = base;
@@ -386,8 +388,13 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
     }
     return best_steps;
   };
-  const std::vector<Parameter> servo = o.fit_servo ? AirParameters() : std::vector<Parameter>{};
   const std::vector<Parameter> offsets = FloorParameters();
+  // stage 1 fits the leg offsets with the servo: they change the air response too (below)
+  std::vector<Parameter> servo = o.fit_servo ? AirParameters() : std::vector<Parameter>{};
+  const std::size_t n_servo = servo.size();
+  if (o.fit_servo && o.fit_offsets) {
+    servo.insert(servo.end(), offsets.begin(), offsets.end() - 2);  // not the IMU tilt
+  }
   Eigen::VectorXd xs(static_cast<Eigen::Index>(servo.size()));
   for (std::size_t i = 0; i < servo.size(); ++i)
     xs[static_cast<Eigen::Index>(i)] = servo[i].nominal;
@@ -395,9 +402,9 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
   Eigen::MatrixXd JtJ;
   Eigen::VectorXd r_offsets;
   int steps = 0;
-  // the stages alternate: with backlash the encoder offsets show in the air (the gravity torque
-  // of a leg hanging near its vertical picks the side of the dead band), so the servo is fitted
-  // again once the offsets are known
+  // with backlash the encoder offsets show in the air (the gravity torque of a leg hanging near
+  // its vertical picks the side of the dead band): stage 1 fits the leg offsets with the servo,
+  // stage 2 refines them with the IMU tilt on every log; `rounds` > 1 alternates again
   for (int round = 0; round < o.rounds; ++round) {
     if (!air.empty()) {
       // 1. the profile over the delay: the servo fitted at each delay (a slow servo looks like a
@@ -411,7 +418,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
         w.extra_latency_s = n * dt;
         Eigen::VectorXd x = x0;
         if (!servo.empty()) {
-          const LmProblem p = problem(servo, air, w, 0.01, 1.0, 0.0, 0.0);
+          const LmProblem p = problem(servo, air, w);
           x = LevenbergMarquardt(p, x0, o.servo_iterations, say,
                                  "air, latency " + std::to_string(n), nullptr, nullptr);
         }
@@ -422,24 +429,39 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
         return c;
       };
       fit_at(start, xs);
+      // downwards first (the nominal servo's grid overestimates the delay of a slower servo);
+      // upwards only if that found nothing better
       for (int dir : {-1, 1}) {
+        bool better = false;
         for (int n = start + dir; n >= 0 && n <= o.max_latency_steps; n += dir) {
           const double c = fit_at(n, profile[n - dir].second);
           if (c >= profile[n - dir].first) break;
+          better = true;
         }
+        if (better) break;
       }
       steps = start;
       for (const auto& [n, entry] : profile) {
         if (entry.first < profile[steps].first) steps = n;
       }
       xs = profile[steps].second;
-      apply_all(servo, xs, &v);
       v.extra_latency_s = steps * dt;
+      if (!servo.empty()) {
+        // polish at the chosen delay
+        const LmProblem p = problem(servo, air, v);
+        xs = LevenbergMarquardt(p, xs, o.servo_iterations, say,
+                                "air, latency " + std::to_string(steps) + " (polish)", nullptr,
+                                nullptr);
+      }
+      apply_all(servo, xs, &v);
     }
     // 2. the offsets and the IMU tilt on every log: fixed-base logs through the gravity torque,
     // floor logs also through the torso angles and the FSRs
     if (o.fit_offsets && !all.empty()) {
-      const LmProblem p = problem(offsets, all, v, 0.0, 0.0, o.offset_step, o.offset_prior_std);
+      const LmProblem p = problem(offsets, all, v);
+      for (std::size_t i = 0; i + 2 < offsets.size(); ++i) {
+        xo[static_cast<Eigen::Index>(i)] = Value(offsets[i], v);  // stage 1's values
+      }
       xo = LevenbergMarquardt(p, xo, o.gauss_newton_iterations, say, "offsets", &JtJ, &r_offsets);
       apply_all(offsets, xo, &v);
     }
@@ -447,7 +469,9 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
 
   for (const Log* l : air) {
     StageReport s = report("air", *l, v);
-    for (const Parameter& q : servo) s.values.push_back({q.name, q.nominal, Value(q, v), -1.0});
+    for (std::size_t i = 0; i < n_servo; ++i) {
+      s.values.push_back({servo[i].name, servo[i].nominal, Value(servo[i], v), -1.0});
+    }
     s.values.push_back({"extra_latency_s", 0.0, v.extra_latency_s, -1.0});
     s.evaluations = evaluations;
     result.stages.push_back(s);

@@ -129,7 +129,7 @@ struct FitOptions {
   bool fit_servo = true;            ///< stage 1b (AirParameters)
   bool fit_offsets = true;          ///< stage 2 (FloorParameters)
   int servo_iterations = 8;         ///< stage 1: Levenberg-Marquardt iterations per delay
-  int rounds = 2;                   ///< stages 1 and 2 alternated this often
+  int rounds = 1;                   ///< stages 1 and 2 alternated this often
   int gauss_newton_iterations = 6;  ///< stage 2: Levenberg-Marquardt iterations
   double offset_prior_std = 0.03;   ///< [rad] prior on every offset and the IMU tilt
   double offset_step = 0.002;       ///< finite-difference step [rad]

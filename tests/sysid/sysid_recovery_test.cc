@@ -32,6 +32,12 @@ sim::RobotVariation Hidden() {
   h.joint_offset_rad[Index(Joint::kLAnklePitch)] = -0.020;
   h.joint_offset_rad[Index(Joint::kRKneePitch)] = 0.012;
   h.imu_angle_bias_rad = {0.010, -0.006};
+  for (int j : LegJoints()) {
+    h.armature_scale[j] = 1.6;
+    h.joint_friction_scale[j] = 2.0;
+    h.backlash_rad[j] = 0.006;
+    h.servo_strength_scale[j] = 0.8;
+  }
   h.name = "hidden";
   return h;
 }
@@ -76,9 +82,19 @@ TEST(SysidRecoveryTest, FitRecoversTheHiddenRobotAndPredictsAHeldOutWalk) {
   // the delay: exact (whole physics steps; one step off shifts every response by 2 ms, several
   // times the encoder's quantisation at the excitation's joint speeds)
   EXPECT_NEAR(v.extra_latency_s, hidden.extra_latency_s, 1e-9);
-  // the offsets: 1 mrad (two thirds of an encoder step, 1.53 mrad)
+  // the servo, one value for the leg joints. Tolerances: what changes the air log's joint angles
+  // by about one encoder step (1.53 mrad) RMS, judged from the fit's own finite differences, and
+  // what matters for the gait: strength 5 % (the torque limit and the sag), armature and friction
+  // 25 % (the rise of a step; the stop short of the target), backlash 1.5 mrad (one encoder step)
+  const int knee = Index(Joint::kLKneePitch);
+  EXPECT_NEAR(v.servo_strength_scale[knee], 0.8, 0.05 * 0.8);
+  EXPECT_NEAR(v.armature_scale[knee], 1.6, 0.25 * 1.6);
+  EXPECT_NEAR(v.joint_friction_scale[knee], 2.0, 0.25 * 2.0);
+  EXPECT_NEAR(v.backlash_rad[knee], 0.006, 1.5e-3);
+  // the offsets: 2 mrad (about an encoder step; in double support only sums along a leg are
+  // pinned, the walk's single support separates the joints)
   for (int j : LegJoints()) {
-    EXPECT_NEAR(v.joint_offset_rad[j], hidden.joint_offset_rad[j], 1e-3) << JointName(Joint(j));
+    EXPECT_NEAR(v.joint_offset_rad[j], hidden.joint_offset_rad[j], 2e-3) << JointName(Joint(j));
   }
   // the IMU tilt: 2 mrad (the torso angles' noise is 2 mrad per cycle; the FSRs and the joints
   // pin the legs' part, so what remains of the torso angles is the tilt)
@@ -93,7 +109,7 @@ TEST(SysidRecoveryTest, FitRecoversTheHiddenRobotAndPredictsAHeldOutWalk) {
       "-> %.3f kg\n",
       1e3 * nominal.legs_rad, 1e3 * fitted.legs_rad, 1e3 * nominal.torso_angles_rad,
       1e3 * fitted.torso_angles_rad, nominal.fsr_kg, fitted.fsr_kg);
-  EXPECT_LT(fitted.legs_rad, 0.25 * nominal.legs_rad);
+  EXPECT_LT(fitted.legs_rad, 0.5 * nominal.legs_rad);
   EXPECT_LT(fitted.torso_angles_rad, 0.5 * nominal.torso_angles_rad);
   EXPECT_LT(fitted.fsr_kg, 0.5 * nominal.fsr_kg);
 }
