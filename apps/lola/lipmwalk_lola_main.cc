@@ -1,5 +1,6 @@
 // lipmwalk-lola [--socket PATH] [--params FILE...]... [--request SPEC] [--no-stdin] [--no-leds]
-//               [--connect-timeout S] [--max-cycles N] [--dry-run N] [--record FILE] [--quiet]
+//               [--connect-timeout S] [--max-cycles N] [--dry-run N] [--record FILE] [--excite]
+//               [--quiet]
 //
 // The real-robot program on a Nao V6: loads the parameters (config/default/walk.yaml, the V6
 // overlay, then each --params file in order), connects to LoLA and runs the control loop with its
@@ -9,7 +10,10 @@
 // stand and exits once it stands still; a second Ctrl-C exits at once. --dry-run N prints N decoded
 // sensor packets and sends nothing. --record FILE writes the cycle record (doc/record.md: every
 // cycle's joint targets and stiffness, measured joints, IMU, FSRs, currents, temperatures) for
-// lipmwalk-sysid. A team's own software normally links lipmwalk (or
+// lipmwalk-sysid. --excite (only for a robot HELD IN THE AIR, legs free) replaces the engine's
+// leg targets by the system-identification excitation around the stand posture
+// (src/record/excitation.h, 16 s, doc/sysid.md), then exits; with --record the record says
+// `# base: fixed`. A team's own software normally links lipmwalk (or
 // lipmwalk_lola) instead.
 //
 // Exit status: 0 stopped standing, 1 no connection / connection lost /
@@ -29,6 +33,7 @@
 #include "lola/describe.h"
 #include "lola/request_text.h"
 #include "lola/robot_loop.h"
+#include "record/excitation.h"
 
 namespace {
 
@@ -50,7 +55,7 @@ int Usage(const char* why) {
                "lipmwalk-lola: %s\n"
                "usage: lipmwalk-lola [--socket PATH] [--params FILE...] [--request SPEC] "
                "[--no-stdin] [--no-leds] [--connect-timeout S] [--max-cycles N] [--dry-run N] "
-               "[--record FILE] [--quiet]\n"
+               "[--record FILE] [--excite] [--quiet]\n"
                "  requests (stdin or --request): stand | speed VX VY VTHETA | "
                "target X Y THETA [RATIO] | steps X Y THETA ... | quit\n",
                why);
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
   long max_cycles = -1;
   long dry_run = -1;
   std::string record_path;
+  bool excite = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
@@ -161,6 +167,8 @@ int main(int argc, char** argv) {
       const char* v = value();
       if (v == nullptr) return Usage("--record needs a file");
       record_path = v;
+    } else if (arg == "--excite") {
+      excite = true;
     } else if (arg == "--no-stdin") {
       read_stdin = false;
     } else if (arg == "--no-leds") {
@@ -201,10 +209,30 @@ int main(int argc, char** argv) {
     lola::RobotLoop loop(params, options);
     record::RecordWriter recorder;
     if (!record_path.empty()) {
-      recorder.Open(record_path, {{"source", "lipmwalk-lola"},
-                                  {"cycle_s", std::to_string(lola::kCycleTime)},
-                                  {"socket", options.client.socket_path}});
+      std::vector<std::pair<std::string, std::string>> meta = {
+          {"source", "lipmwalk-lola"},
+          {"cycle_s", std::to_string(lola::kCycleTime)},
+          {"socket", options.client.socket_path}};
+      if (excite) meta.emplace_back("base", "fixed");
+      recorder.Open(record_path, meta);
       loop.SetRecorder(&recorder);
+    }
+    if (excite) {
+      // the excitation around the engine's stand posture, with the engine's stiffness; the
+      // program stops once it has run
+      const LolaJointArray q0 = WalkingEngine(params).StandPosture();
+      const record::ExcitationSpec spec;
+      std::fprintf(stderr,
+                   "lipmwalk-lola: --excite: the robot must be HELD IN THE AIR, legs free "
+                   "(%.0f s)\n",
+                   spec.duration_s());
+      loop.SetCommandOverride([q0, spec](std::uint64_t cycle, MotionOutput* out) {
+        const double t = static_cast<double>(cycle) * lola::kCycleTime;
+        // the first hold: the engine's own blend into its stand posture q0
+        if (t < spec.hold_s) return;
+        out->joint_target = record::ExcitationTargets(spec, q0, t);
+        if (t >= spec.duration_s()) g_stop = true;
+      });
     }
     lola::RequestMailbox& mailbox = *new (g_mailbox) lola::RequestMailbox;
     mailbox.Post(initial);

@@ -155,6 +155,8 @@ CycleResult RobotLoop::RunCycle(const WalkRequest& request) {
   if (!decode_result_.ok()) ++stats_.decode_errors;
   request_ = stats_.fault_stand ? WalkRequest{} : request;
   output_ = engine_.Update(frame_, request_);
+  if (override_) override_(sensed_cycles_, &output_);
+  ++sensed_cycles_;
   if (output_.debug.faults != kFaultNone) ++stats_.engine_faults;
   if (hook_) hook_(stats_.cycles);
   if (options_.status_leds) {

@@ -139,6 +139,13 @@ class RobotLoop {
   /// and the temperatures. Null: no record. The writer must outlive the loop's cycles.
   void SetRecorder(record::RecordWriter* recorder) { recorder_ = recorder; }
 
+  /// Replaces the engine's joint targets and stiffness after its update (null: none), e.g. the
+  /// system-identification excitation of a robot held in the air (lipmwalk-lola --excite). Called
+  /// with the number of cycles that received a sensor packet before this one.
+  void SetCommandOverride(std::function<void(std::uint64_t cycle, MotionOutput* output)> f) {
+    override_ = std::move(f);
+  }
+
   /// Test hook, called after the engine's update each cycle (e.g. to make a cycle late).
   void SetComputeHook(std::function<void(std::uint64_t cycle)> hook) { hook_ = std::move(hook); }
 
@@ -167,6 +174,8 @@ class RobotLoop {
   Leds leds_;
   std::function<void(std::uint64_t)> hook_;
   record::RecordWriter* recorder_ = nullptr;
+  std::function<void(std::uint64_t, MotionOutput*)> override_;
+  std::uint64_t sensed_cycles_ = 0;  ///< cycles that received a sensor packet
   record::CycleRow row_;
   LolaJointArray sent_target_{};     ///< the joint targets of the last packet sent [rad]
   LolaJointArray sent_stiffness_{};  ///< its stiffness

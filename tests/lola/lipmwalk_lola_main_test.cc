@@ -13,6 +13,7 @@
 #include "lipmwalk/walking_engine.h"
 #include "lola/emulator.h"
 #include "lola_test_util.h"
+#include "record/excitation.h"
 #include "record/record.h"
 
 namespace lipmwalk::lola {
@@ -124,6 +125,37 @@ TEST_F(ProgramTest, RecordWritesTheCycleRecord) {
   for (std::size_t k = 1; k < rec.rows.size(); ++k) {
     EXPECT_GT(rec.rows[k].time_s, rec.rows[k - 1].time_s);
   }
+}
+
+// --excite --record: the excitation for a robot held in the air, recorded as a fixed-base log;
+// the program stops by itself after it.
+TEST_F(ProgramTest, ExciteSendsTheExcitationAndRecordsAFixedBaseLog) {
+  StartEmulator(-1);
+  const std::string file = path_.path + "_excite.csv";
+  std::string out;
+  EXPECT_EQ(RunShell(Program() + " --socket " + path_.path + " --record " + file +
+                         " --excite --no-stdin --quiet 2>&1",
+                     &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("HELD IN THE AIR"), std::string::npos) << out;
+  emulator_->Stop();
+  const record::Record rec = record::ReadRecord(file);
+  std::remove(file.c_str());
+  EXPECT_EQ(rec.Meta("base"), "fixed");
+  const record::ExcitationSpec spec;
+  ASSERT_GE(rec.rows.size(), static_cast<std::size_t>(spec.duration_s() / kCycleTime));
+  int moved = 0;
+  for (std::size_t k = 0; k < rec.rows.size(); ++k) {
+    const double t = static_cast<double>(k) * kCycleTime;
+    if (t < spec.hold_s) continue;
+    const LolaJointArray want = record::ExcitationTargets(spec, stand_, t);
+    for (int j = 0; j < kNumLolaJoints; ++j) {
+      EXPECT_NEAR(rec.rows[k].target[j], want[j], 1e-8) << k << " " << j;  // 9 digits
+    }
+    if (want[Index(Joint::kLKneePitch)] != stand_[Index(Joint::kLKneePitch)]) ++moved;
+  }
+  EXPECT_GT(moved, 1000);  // 14 s of steps and chirp
 }
 
 // --params files apply after the defaults: a leg stiffness of 0.55 reaches the knee commands.
