@@ -449,7 +449,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
       if (!servo.empty()) {
         // polish at the chosen delay
         const LmProblem p = problem(servo, air, v);
-        xs = LevenbergMarquardt(p, xs, o.servo_iterations, say,
+        xs = LevenbergMarquardt(p, xs, 2 * o.servo_iterations, say,
                                 "air, latency " + std::to_string(steps) + " (polish)", nullptr,
                                 nullptr);
       }

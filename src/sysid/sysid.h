@@ -124,15 +124,15 @@ std::vector<double> ResidualVector(const record::Record& rec, const Replay& r,
                                    const ResidualOptions& o);
 
 struct FitOptions {
-  ReplayOptions replay;             ///< fixed_base and cycle_s are set per log
-  int max_latency_steps = 10;       ///< stage 1 grid: 0 .. this many physics steps
-  bool fit_servo = true;            ///< stage 1b (AirParameters)
-  bool fit_offsets = true;          ///< stage 2 (FloorParameters)
-  int servo_iterations = 8;         ///< stage 1: Levenberg-Marquardt iterations per delay
-  int rounds = 1;                   ///< stages 1 and 2 alternated this often
-  int gauss_newton_iterations = 6;  ///< stage 2: Levenberg-Marquardt iterations
-  double offset_prior_std = 0.03;   ///< [rad] prior on every offset and the IMU tilt
-  double offset_step = 0.002;       ///< finite-difference step [rad]
+  ReplayOptions replay;              ///< fixed_base and cycle_s are set per log
+  int max_latency_steps = 10;        ///< stage 1 grid: 0 .. this many physics steps
+  bool fit_servo = true;             ///< stage 1b (AirParameters)
+  bool fit_offsets = true;           ///< stage 2 (FloorParameters)
+  int servo_iterations = 8;          ///< stage 1: Levenberg-Marquardt iterations per delay
+  int rounds = 1;                    ///< stages 1 and 2 alternated this often
+  int gauss_newton_iterations = 15;  ///< stage 2: Levenberg-Marquardt iterations
+  double offset_prior_std = 0.03;    ///< [rad] prior on every offset and the IMU tilt
+  double offset_step = 0.002;        ///< finite-difference step [rad]
   /// Progress lines (may be empty).
   std::function<void(const std::string&)> log;
 };
