@@ -21,7 +21,7 @@
 // times (each warm-started from the other's last values):
 //   1. fixed base (robot held in the air, record::ExcitationTargets): the delay by a grid over
 //      whole physics steps, then the leg servos' armature, friction, backlash and strength scales
-//      (one value per parameter for all leg joints) by Levenberg-Marquardt (forward differences
+//      (one value per parameter for all leg joints) and the leg offsets by Levenberg-Marquardt (forward differences
 //      of 1 % of each range, a weak prior of one range around the nominal value) at each delay
 //      of a profile that walks from the nominal servo's best delay downhill in both directions
 //      (a slow servo looks like a delay, so the servo must be fitted at each delay);
