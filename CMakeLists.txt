@@ -24,12 +24,15 @@ include(cmake/lipmwalk.cmake)
 add_subdirectory(src/core)
 # Parameter files (yaml-cpp).
 add_subdirectory(src/config)
+# The cycle record (lipmwalk-lola --record, lipmwalk-sim --record, lipmwalk-sysid).
+add_subdirectory(src/record)
 add_subdirectory(src/lola)
 if(LIPMWALK_BUILD_SIM)
   include(cmake/mujoco.cmake)
   add_subdirectory(src/sim)
   add_subdirectory(src/eval)
   add_subdirectory(src/tune)
+  add_subdirectory(src/sysid)
 endif()
 add_subdirectory(apps)
 

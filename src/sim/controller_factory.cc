@@ -5,6 +5,7 @@
 #include "core/body/nao_data.h"
 #include "core/engine/posture.h"
 #include "sim/engine_controller.h"
+#include "sim/excite_controller.h"
 #include "sim/mjcf.h"
 #include "sim/mujoco_model.h"
 #include "sim/stand_controller.h"
@@ -12,27 +13,42 @@
 namespace lipmwalk::sim {
 
 const std::vector<std::string>& ControllerNames() {
-  static const std::vector<std::string> kNames = {"walk", "stand"};
+  static const std::vector<std::string> kNames = {"walk", "stand", "excite"};
   return kNames;
 }
 
+namespace {
+
+// The posture is computed on the nominal robot, as a team computes it from the robot's model:
+// a varied simulated robot (sim.robot_data()) is never shown to a controller.
+StandPosture NominalStandPosture(const Simulator& sim) {
+  const body::RobotData& nominal = body::NaoData(sim.options().version);
+  if (sim.options().variation.IsNominal()) {
+    return ComputeStandPosture(sim.model(), sim.index(), nominal, StandPostureSpec{});
+  }
+  const MjModelPtr m = LoadModelFromString(GenerateNaoMjcf(nominal, sim.options().model));
+  return ComputeStandPosture(m.get(), BuildModelIndex(m.get()), nominal, StandPostureSpec{});
+}
+
+}  // namespace
+
 ControllerSetup MakeController(const Scenario& scenario, const Simulator& sim) {
   if (scenario.controller == "stand") {
-    // The posture is computed on the nominal robot, as a team computes it from the robot's model:
-    // a varied simulated robot (sim.robot_data()) is never shown to a controller.
-    const body::RobotData& nominal = body::NaoData(sim.options().version);
-    StandPosture posture;
-    if (sim.options().variation.IsNominal()) {
-      posture = ComputeStandPosture(sim.model(), sim.index(), nominal, StandPostureSpec{});
-    } else {
-      const MjModelPtr m = LoadModelFromString(GenerateNaoMjcf(nominal, sim.options().model));
-      posture = ComputeStandPosture(m.get(), BuildModelIndex(m.get()), nominal, StandPostureSpec{});
-    }
+    const StandPosture posture = NominalStandPosture(sim);
     ControllerSetup setup;
     setup.initial_posture = posture.q;
     setup.initial_stiffness = StandStiffness();
     setup.controller =
         std::make_unique<StandController>(setup.initial_posture, setup.initial_stiffness);
+    return setup;
+  }
+  if (scenario.controller == "excite") {
+    const StandPosture posture = NominalStandPosture(sim);
+    ControllerSetup setup;
+    setup.initial_posture = posture.q;
+    setup.initial_stiffness = StandStiffness();
+    setup.controller = std::make_unique<ExciteController>(
+        setup.initial_posture, setup.initial_stiffness, scenario.cycle_s);
     return setup;
   }
   if (scenario.controller == "walk") {

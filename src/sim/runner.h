@@ -17,6 +17,7 @@
 //   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k;
 //   temp_<Joint> (25, LoLA order): the motors' winding temperatures at t_k [C]
 //   (Simulator::joint_temperature_c, thermal.h).
+// With RunOptions::record_path, also the cycle record (sim_record.h, doc/record.md).
 // summary.json: see RunResult (and "robot_variation": RobotVariation::name of the simulated
 // robot, "nominal" by default); fixed formatting (%.6f), so that the same scenario and seed give a
 // byte-identical file once the timing fields are left out (RunOptions::write_timing = false,
@@ -69,6 +70,8 @@ struct RunOptions {
   /// With video_path: only cycles with video_from_s <= t_k < video_to_s are rendered [s].
   double video_from_s = 0.0;
   double video_to_s = std::numeric_limits<double>::infinity();
+  /// The cycle record (sim_record.h, doc/record.md) is written here; empty: none.
+  std::string record_path;
   /// Called once per cycle, after the controller's update and before the physics step.
   std::function<void(const CycleRecord&)> on_cycle;
 };

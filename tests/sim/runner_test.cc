@@ -179,8 +179,8 @@ GTEST_TEST(RunnerTest, SummaryAndLogKeepTheContract) {
        {"\"fell\": false", "\"fall_time_s\": null", "\"duration_s\": ", "\"gt_final_pose\": [",
         "\"odometry_final_pose\": [", "\"gt_mean_velocity\": [",
         "\"com_error_y_mm_mean\": ", "\"com_error_y_mm_max\": ", "\"realtime_factor\": ",
-        "\"engine_cycle_us_median\": ", "\"hottest_joint\": \"", "\"max_joint_temperature_c\": ",
-         "\"robot_variation\": \"nominal\""}) {
+        "\"engine_cycle_us_median\": ", "\"hottest_joint\": \"",
+        "\"max_joint_temperature_c\": ", "\"robot_variation\": \"nominal\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
   }
   // motor heat: the hottest joint's temperature is the maximum over the run and the joints, at
