@@ -10,6 +10,11 @@ Writes, into DIR:
   speed_per_direction.png     per direction: request vs measured speed, falls marked, the paper's
                               figure as a line
   odometry_paths.png          true path vs odometry of both courses (seed 1)
+For a population run (metrics.json "mode": "population", lipmwalk-eval --robots) it writes
+instead:
+  population_spread.png       per metric: a box plot over the robots with every robot as a dot
+                              (nominal black, profiles blue, random robots grey), the bad end
+                              marked; robots that fell as red crosses at the worst end
 Runs with Debian's python3-matplotlib (/usr/bin/python3).
 """
 import csv
@@ -121,6 +126,51 @@ def odometry_plot(out_dir, path):
     plt.close(fig)
 
 
+KIND_COLOR = {"nominal": "black", "profile": "tab:blue", "random": "0.55"}
+
+
+def population_plot(metrics, path):
+    kinds = {r["name"]: r["kind"] for r in metrics.get("robots", [])}
+    items = [(k, m) for k, m in metrics.get("metrics", {}).items() if m.get("robots", 0) > 0]
+    cols = 4
+    rows = max(1, (len(items) + cols - 1) // cols)
+    fig, axs = plt.subplots(rows, cols, figsize=(4.2 * cols, 2.9 * rows), squeeze=False)
+    for ax in axs.flat[len(items):]:
+        ax.axis("off")
+    for ax, (key, m) in zip(axs.flat, items):
+        per = m.get("per_robot", {})
+        fell = set(m.get("fell", []))
+        higher = m.get("better") == "higher"
+        ok = [(n, v) for n, v in per.items() if v is not None and n not in fell]
+        vals = [v for _, v in ok]
+        if vals:
+            ax.boxplot(vals, vert=False, widths=0.5, showfliers=False)
+        for i, (n, v) in enumerate(ok):
+            ax.plot(v, 1 + 0.25 * ((i % 5) - 2) / 2, "o", ms=5,
+                    color=KIND_COLOR.get(kinds.get(n, "random"), "0.55"))
+        if fell:
+            finite = vals or [0.0]
+            x = 0.0 if higher else max(finite) * 1.15 + 1e-9
+            ax.plot([x] * len(fell), [1.3] * len(fell), "x", color="tab:red", ms=9, mew=2,
+                    label="fell (%d)" % len(fell))
+            ax.legend(fontsize=7, loc="upper right")
+        bad = m.get("p10") if higher else m.get("p90")
+        if bad is not None:
+            ax.axvline(bad, color="tab:orange", ls="--", lw=1)
+        ax.set_yticks([])
+        title = "%s [%s]" % (m.get("label", key), m.get("unit", ""))
+        ax.set_title(title if len(title) < 55 else title[:52] + "...", fontsize=8)
+        ax.set_xlabel(("higher is better; dashed: p10" if higher
+                       else "lower is better; dashed: p90"), fontsize=7)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3, axis="x")
+    fig.suptitle("Simulated population (%d robots; black nominal, blue profiles, grey random)"
+                 % len(kinds), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def main(argv):
     if len(argv) != 1:
         print(__doc__)
@@ -128,6 +178,9 @@ def main(argv):
     out_dir = argv[0]
     with open(os.path.join(out_dir, "metrics.json")) as f:
         metrics = json.load(f)
+    if metrics.get("mode") == "population":
+        population_plot(metrics, os.path.join(out_dir, "population_spread.png"))
+        return 0
     com_plot(load_series(os.path.join(out_dir, "series", "fig9_on_the_spot.csv")),
              "Walking on the spot: CoM y, expected vs measured",
              os.path.join(out_dir, "fig9_com_y_on_the_spot.png"))

@@ -4,10 +4,12 @@
 add_library(lipmwalk_eval STATIC
   impulse_search.cc
   odometry_error.cc
+  population.cc
   protocol.cc
   report.cc
   run_pool.cc
   scenarios.cc
+  sensitivity.cc
   speed_ramp.cc)
 target_include_directories(lipmwalk_eval PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 find_package(Threads REQUIRED)

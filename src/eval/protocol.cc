@@ -62,6 +62,33 @@ std::string ForwardParams(const Params& params, const SpeedLimits& limits, doubl
 
 std::string SeedSuffix(std::uint64_t seed) { return "_s" + std::to_string(seed); }
 
+// Every line of `text` indented by two spaces (a block map under a key); a leading
+// "robot_variation:" line, if FormatRobotVariationYaml writes one, is dropped.
+std::string Indented(const std::string& text) {
+  std::string out;
+  std::size_t begin = 0;
+  bool first = true;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(begin, end - begin);
+    begin = end + 1;
+    const bool header = first && line.rfind("robot_variation:", 0) == 0 &&
+                        line.find_first_not_of(' ', 16) == std::string::npos;
+    first = false;
+    if (header || line.find_first_not_of(' ') == std::string::npos) continue;
+    out += "  " + line + "\n";
+  }
+  return out;
+}
+
+// A walk run with the observer's feedback off (the scenario's closed_loop: false).
+void SetOpenLoop(RunSpec* spec) {
+  const std::string on = "\nclosed_loop: true\n";
+  const std::size_t at = spec->yaml.find(on);
+  if (at != std::string::npos) spec->yaml.replace(at, on.size(), "\nclosed_loop: false\n");
+}
+
 // An experiment: asks for runs round by round and takes their outcomes.
 class Experiment {
  public:
@@ -241,6 +268,20 @@ void TakeCourse(const std::vector<const RunOutcome*>& outcomes, CourseResult* co
 
 }  // namespace
 
+ProtocolOptions ProtocolOptions::Population(int seeds) {
+  ProtocolOptions o;
+  o.seeds = seeds;
+  o.ramp_step = {0.04, 0.04, 0.04, 20.0 * kDegToRad};
+  o.push_bisection_steps = 4;
+  o.selection.fixed_forward = true;
+  return o;
+}
+
+std::string VariationScenarioText(const sim::RobotVariation& variation) {
+  if (variation.IsNominal()) return "";
+  return "robot_variation:\n" + Indented(sim::FormatRobotVariationYaml(variation));
+}
+
 ProtocolOptions ProtocolOptions::Quick() {
   ProtocolOptions o;
   o.quick = true;
@@ -281,14 +322,17 @@ EvalResult RunProtocol(const ProtocolOptions& options,
   result.pushes.reserve(2 * 2 * kNumPushAxes);  // {on the spot, half speed} x {closed, open}
   result.courses.resize(2);
 
+  const ProtocolSelection& sel = options.selection;
   std::vector<std::unique_ptr<Experiment>> experiments;
+  std::vector<std::unique_ptr<Experiment>> owned_unused;  // ramps not selected: for Spec() only
   std::vector<RampExperiment*> ramps;
   for (int d = 0; d < kNumDirections; ++d) {
     result.ramps.emplace_back(static_cast<Direction>(d), options.ramp_step[d], options.ramp_cap[d],
                               options.ramp_failures_to_stop);
     auto e = std::make_unique<RampExperiment>(&result.ramps.back(), options, params, limits);
     ramps.push_back(e.get());
-    experiments.push_back(std::move(e));
+    if (sel.ramps[d]) experiments.push_back(std::move(e));
+    else owned_unused.push_back(std::move(e));
   }
 
   // CoM y-error on the spot and at 10 cm/s
@@ -317,12 +361,49 @@ EvalResult RunProtocol(const ProtocolOptions& options,
     };
   };
   std::vector<SeriesSample> spot_series;
-  experiments.push_back(std::make_unique<OneRound>(
-      com_runs("com_on_the_spot", kOnTheSpotSpeed, true),
-      com_take(&result.com.in_place_mm, &result.com.in_place_falls, &spot_series)));
-  experiments.push_back(std::make_unique<OneRound>(
-      com_runs("com_" + Fixed(options.com_speed, 2) + "mps", options.com_speed, false),
-      com_take(&result.com.v10_mm, &result.com.v10_falls, nullptr)));
+  if (sel.com) {
+    experiments.push_back(std::make_unique<OneRound>(
+        com_runs("com_on_the_spot", kOnTheSpotSpeed, true),
+        com_take(&result.com.in_place_mm, &result.com.in_place_falls, &spot_series)));
+    experiments.push_back(std::make_unique<OneRound>(
+        com_runs("com_" + Fixed(options.com_speed, 2) + "mps", options.com_speed, false),
+        com_take(&result.com.v10_mm, &result.com.v10_falls, nullptr)));
+  }
+
+  // the fixed forward request, closed and open loop
+  if (sel.fixed_forward) {
+    for (int loop = 0; loop < 2; ++loop) {
+      FixedRequestResult* fixed = &result.fixed_forward[loop];
+      fixed->closed_loop = loop == 0;
+      fixed->request = options.fixed_forward_request;
+      const double v = options.fixed_forward_request;
+      std::vector<RunSpec> runs;
+      for (int s = 1; s <= options.seeds; ++s) {
+        RunSpec spec =
+            WalkRun(std::string("fixed_forward_") + (loop == 0 ? "closed_" : "open_") +
+                        Fixed(v, 3) + "mps" + SeedSuffix(s),
+                    "fixed_forward", DirectionSpeed(Direction::kForward, v),
+                    ForwardParams(params, limits, v), s);
+        if (loop == 1) SetOpenLoop(&spec);
+        runs.push_back(spec);
+      }
+      experiments.push_back(
+          std::make_unique<OneRound>(runs, [fixed](const std::vector<const RunOutcome*>& out) {
+            std::vector<double> speeds, errors;
+            for (const RunOutcome* o : out) {
+              ++fixed->seeds;
+              if (o->result.fell) {
+                ++fixed->falls;
+                continue;
+              }
+              speeds.push_back(o->result.window.gt_mean_velocity.x);
+              errors.push_back(o->result.window.com_error_y_mm_mean);
+            }
+            fixed->speed_mean = Mean(speeds);
+            fixed->com_error_y_mm = Mean(errors);
+          }));
+    }
+  }
 
   // odometry courses
   const double course_v = options.course_speed;
@@ -337,20 +418,24 @@ EvalResult RunProtocol(const ProtocolOptions& options,
     straight.back().keep_series = l_course.back().keep_series = s == 1;
   }
   for (CourseResult& c : result.courses) c.nominal_length_m = options.course_length_m;
-  experiments.push_back(
-      std::make_unique<OneRound>(straight, [&](const std::vector<const RunOutcome*>& o) {
-        TakeCourse(o, &result.courses[0], &result.plots.course_straight);
-      }));
-  experiments.push_back(
-      std::make_unique<OneRound>(l_course, [&](const std::vector<const RunOutcome*>& o) {
-        TakeCourse(o, &result.courses[1], &result.plots.course_l);
-      }));
+  if (sel.odometry) {
+    experiments.push_back(
+        std::make_unique<OneRound>(straight, [&](const std::vector<const RunOutcome*>& o) {
+          TakeCourse(o, &result.courses[0], &result.plots.course_straight);
+        }));
+    experiments.push_back(
+        std::make_unique<OneRound>(l_course, [&](const std::vector<const RunOutcome*>& o) {
+          TakeCourse(o, &result.courses[1], &result.plots.course_l);
+        }));
+  }
 
   // pushes on the spot; at half speed once the forward ramp is done
   PushExperiment* fig10_source = nullptr;
   const auto add_pushes = [&](bool half, double speed) {
     for (int a = 0; a < kNumPushAxes; ++a) {
+      if (!sel.push_axes[a]) continue;
       for (bool closed : {true, false}) {
+        if (!closed && !sel.push_open_loop) continue;
         result.pushes.emplace_back(static_cast<PushAxis>(a), closed, half, speed, options);
         const bool keep = !half && closed && static_cast<PushAxis>(a) == PushAxis::kLateral;
         auto e =
@@ -363,11 +448,18 @@ EvalResult RunProtocol(const ProtocolOptions& options,
   add_pushes(false, kOnTheSpotSpeed);
   bool half_speed_added = false;
 
+  // every run: the robot's variation and the robot's name
+  const std::string variation_text = VariationScenarioText(options.variation);
+  const auto decorate = [&](RunSpec* spec) {
+    spec->name = options.run_name_prefix + spec->name;
+    spec->yaml += variation_text;
+  };
+
   // rounds
   std::vector<double> cycle_us, rtf;  // per run, for the medians over all runs
   while (true) {
     const RampResult& forward = result.ramps[static_cast<int>(Direction::kForward)];
-    if (!half_speed_added && forward.ramp.done()) {
+    if (!half_speed_added && sel.half_speed_pushes && sel.ramps[0] && forward.ramp.done()) {
       half_speed_added = true;
       const double v_max = forward.ramp.MaxMeasured();
       if (std::isfinite(v_max) && v_max > 0.0) add_pushes(true, 0.5 * v_max);
@@ -381,6 +473,7 @@ EvalResult RunProtocol(const ProtocolOptions& options,
       specs.insert(specs.end(), runs.begin(), runs.end());
     }
     if (specs.empty()) break;
+    for (RunSpec& spec : specs) decorate(&spec);
     const Clock::time_point t0 = Clock::now();
     const std::vector<RunOutcome> outcomes = RunAll(specs, options.workers);
     ++result.rounds;
@@ -461,7 +554,8 @@ EvalResult RunProtocol(const ProtocolOptions& options,
                                                     : Fixed(p.request, 2) + " m/s");
     result.videos.push_back(v);
   }
-  if (lateral != nullptr && !lateral->search.trials().empty() && fig10_source != nullptr) {
+  if (lateral != nullptr && !lateral->search.trials().empty() && fig10_source != nullptr &&
+      !fig10_source->push_times().empty()) {
     const int i = i_lateral >= 0 ? i_lateral : 0;
     const double J = lateral->search.trials()[i].impulse_Ns;
     VideoSpec v;
@@ -485,10 +579,15 @@ EvalResult RunProtocol(const ProtocolOptions& options,
     const double t_turn = LCourseTimes(options.course_length_m, course_v, limits)[0];
     v.from_s = std::max(0.0, t_turn - 3.0);
     v.to_s = v.from_s + 10.0;
+    if (!sel.odometry) v.name.clear();  // not run: dropped below
     v.what =
         "the L course around its turn (the turn target is sent at t = " + Fixed(t_turn, 1) + " s)";
     result.videos.push_back(v);
   }
+  result.videos.erase(std::remove_if(result.videos.begin(), result.videos.end(),
+                                     [](const VideoSpec& v) { return v.name.empty(); }),
+                      result.videos.end());
+  for (VideoSpec& v : result.videos) decorate(&v.run);
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

@@ -17,8 +17,24 @@
 #include "eval/run_pool.h"
 #include "eval/scenarios.h"
 #include "eval/speed_ramp.h"
+#include "sim/robot_variation.h"
 
 namespace lipmwalk::eval {
+
+/// Which measurements of the protocol run (all of the paper's by default). A measurement left
+/// out keeps its place in EvalResult, empty (a ramp without points, a push not run: null in
+/// metrics.json).
+struct ProtocolSelection {
+  std::array<bool, kNumDirections> ramps{true, true, true, true};
+  bool com = true;       ///< CoM y-error on the spot and at com_speed
+  bool odometry = true;  ///< the two courses
+  std::array<bool, kNumPushAxes> push_axes{true, true, true};  ///< on the spot (and half speed)
+  bool push_open_loop = true;     ///< the open-loop searches beside the closed-loop ones
+  bool half_speed_pushes = true;  ///< at half the forward ramp's maximum (needs ramps[forward])
+  /// A forward walk at ProtocolOptions::fixed_forward_request, closed and open loop: the speed
+  /// and the CoM y-error at a fixed request (not in the paper's protocol; off by default).
+  bool fixed_forward = false;
+};
 
 struct ProtocolOptions {
   bool quick = false;  ///< the reduced set (Quick()); recorded in the outputs
@@ -37,12 +53,36 @@ struct ProtocolOptions {
   /// Parameter overlays applied after the defaults and the robot's overlay, in order (e.g. an
   /// ablation: the paper's observer alone).
   std::vector<std::string> param_files;
+  ProtocolSelection selection;
+  double fixed_forward_request = 0.30;  ///< [m/s] (selection.fixed_forward)
+  /// The simulated robot of every run (robot_variation.h): the scenarios carry it as their
+  /// `robot_variation` key, so the engine never sees it. Nominal by default.
+  sim::RobotVariation variation;
+  /// Prefix of the run names (e.g. "random_3__"), so that a failing run names its robot.
+  std::string run_name_prefix;
 
   static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
   static ProtocolOptions Full() { return ProtocolOptions{}; }
   /// One seed, ramp steps 4 cm/s and 20 deg/s, 3 bisection steps, 2 m courses.
   static ProtocolOptions Quick();
+  /// Per robot of a population (lipmwalk-eval --robots): `seeds` seeds, ramp steps 4 cm/s and
+  /// 20 deg/s, 4 bisection steps, 5 m courses, and the fixed forward request; see the report.
+  static ProtocolOptions Population(int seeds);
+};
+
+/// The forward walk at a fixed request (ProtocolSelection::fixed_forward), one loop.
+struct FixedRequestResult {
+  bool closed_loop = true;
+  double request = std::numeric_limits<double>::quiet_NaN();  ///< [m/s]
+  int seeds = 0;
+  int falls = 0;
+  /// Mean over the seeds that did not fall: true forward speed and CoM y-error over the window
+  /// [m/s], [mm]; NaN if every seed fell.
+  double speed_mean = std::numeric_limits<double>::quiet_NaN();
+  double com_error_y_mm = std::numeric_limits<double>::quiet_NaN();
+  bool run() const { return seeds > 0; }
+  bool holds() const { return seeds > 0 && falls == 0; }
 };
 
 struct RampResult {
@@ -117,6 +157,7 @@ struct EvalResult {
   ComErrorResult com;
   std::vector<PushResult> pushes;     ///< on the spot, then half speed (if a forward point held)
   std::vector<CourseResult> courses;  ///< straight, L
+  std::array<FixedRequestResult, 2> fixed_forward;  ///< closed loop, open loop (if selected)
   int runs_total = 0;
   int falls_total = 0;
   std::map<std::string, int> runs_by_group;
@@ -129,6 +170,10 @@ struct EvalResult {
   std::vector<VideoSpec> videos;
   std::string params_yaml;  ///< the engine parameters the walk runs used (ParamsToYaml)
 };
+
+/// The text appended to every run's scenario for `variation`: "" for the nominal robot, else a
+/// top-level `robot_variation:` map (FormatRobotVariationYaml) that reads back as `variation`.
+std::string VariationScenarioText(const sim::RobotVariation& variation);
 
 /// Runs the protocol. `log` gets one line per round (may be empty).
 /// @throws std::exception if a run fails (an invalid scenario or parameter)

@@ -423,14 +423,22 @@ std::string FormatMetricsJson(const EvalResult& r, const ReportContext& ctx) {
 std::string FormatReport(const EvalResult& r, const ReportContext& ctx) {
   std::ostringstream md;
   const ProtocolOptions& o = r.options;
-  md << "# lipmwalk evaluation (paper section 4, in the simulator)\n\n";
+  md << "# lipmwalk evaluation (paper section 4, simulated)\n\n";
+  if (!r.options.variation.IsNominal()) {
+    md << "Robot: **" << r.options.variation.name << "** (a simulated robot that differs from "
+       << "the engine's model; its `robot_variation` is in scenarios/*.yaml).\n\n";
+  }
   md << "Mode: **" << (o.quick ? "quick (reduced set: not the paper's protocol)" : "full") << "**, "
      << o.seeds << (o.seeds == 1 ? " seed" : " seeds")
      << " per point, sensor noise on. A point *holds* when no seed falls.\n\n";
 
   // summary table
   md << "## Summary\n\n";
-  md << "| Metric | lipmwalk (measured) | Paper | Target | Met |\n";
+  md << "Every lipmwalk figure here is **simulated** (MuJoCo, a model of the Nao V6). The "
+        "*paper, real robot* column holds Graf & Röfer's figures, measured on a real Nao with "
+        "their walk: the targets use them as a yardstick for the simulated walk, not as "
+        "figures of the same kind.\n\n";
+  md << "| Metric | lipmwalk, simulated | paper, real robot | Target | Met |\n";
   md << "|---|---|---|---|---|\n";
   const std::vector<TargetCheck> checks = CheckTargets(r);
   for (const TargetCheck& t : checks) {
@@ -521,7 +529,8 @@ std::string FormatReport(const EvalResult& r, const ReportContext& ctx) {
   md << "## CoM y-error\n\n";
   md << "Mean |expected − measured| of the CoM's y in the walking frame (MotionOutput::debug, the "
         "paper's metric) over the measured window, mean over seeds.\n\n";
-  md << "| Condition | lipmwalk [mm] | Paper [mm] | falls |\n|---|---|---|---|\n";
+  md << "| Condition | lipmwalk, simulated [mm] | paper, real robot [mm] | falls |\n"
+        "|---|---|---|---|\n";
   md << "| on the spot | " << Num(r.com.in_place_mm, 2) << " | " << Num(kPaperComInPlace, 2)
      << " (Fig. 9) | " << r.com.in_place_falls << " / " << o.seeds << " |\n";
   md << "| " << Num(o.com_speed * 100.0, 0) << " cm/s forward | " << Num(r.com.v10_mm, 2) << " | "
@@ -627,6 +636,369 @@ std::string FormatReport(const EvalResult& r, const ReportContext& ctx) {
   md << "- Engine parameters of the walk runs: params.yaml (ramps and fast pushes override one "
         "planner limit, as above). Every video's scenario is in scenarios/ and runs alone with "
         "`lipmwalk-sim scenarios/NAME.yaml --out OUT`.\n";
+  return md.str();
+}
+
+namespace {
+
+// A population value for report.md: "fell" for +inf (a fall), "n/a" for NaN.
+std::string PopNum(double v, int digits) {
+  if (std::isinf(v) && v > 0) return "fell";
+  return Num(v, digits);
+}
+
+// The same for metrics.json: null for a fall or NaN.
+Json PopJson(double v) { return Json::Number(std::isfinite(v) ? v : kNaN); }
+
+std::string Plural(int n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// The paper's real-robot figures (Graf & Röfer 2011, section 4), for their own section.
+std::string PaperSection() {
+  std::ostringstream md;
+  md << "## Paper, real robot (not comparable)\n\n";
+  md << "For reference only: the figures Graf & Röfer (2011, section 4) measured on a *real* Nao "
+        "with their own walk and their own measurement. The figures above are *simulated* "
+        "(MuJoCo, a model of the Nao V6 driven by lipmwalk); a simulated figure above or below "
+        "a paper figure says nothing about a real robot.\n\n";
+  md << "| Metric | paper, real robot |\n|---|---|\n";
+  md << "| maximum speed forward | " << Num(kPaperForward, 2) << " m/s |\n";
+  md << "| maximum speed backward | " << Num(kPaperBackward, 2) << " m/s |\n";
+  md << "| maximum speed sideways | " << Num(kPaperSideways, 2) << " m/s |\n";
+  md << "| maximum turn rate on the spot | " << Num(kPaperTurn, 0) << " deg/s |\n";
+  md << "| CoM y-error at full forward speed | " << Num(kPaperComFull, 2) << " mm |\n";
+  md << "| CoM y-error at 10 cm/s forward | " << Num(kPaperComV10, 2) << " mm |\n";
+  md << "| CoM y-error on the spot (Fig. 9) | " << Num(kPaperComInPlace, 2) << " mm |\n\n";
+  return md.str();
+}
+
+std::string ProtocolSettingsText(const ProtocolOptions& o) {
+  std::ostringstream md;
+  md << o.seeds << (o.seeds == 1 ? " noise seed" : " noise seeds")
+     << " per point (a point holds when no seed falls); ramp steps " << Num(o.ramp_step[0], 2)
+     << " m/s (forward, backward, sideways) and " << Num(o.ramp_step[3] * kRadToDeg, 0)
+     << " deg/s (turning); push search from " << Num(o.push_first_Ns, 2) << " N s, doubling, "
+     << "then " << o.push_bisection_steps << " bisection steps; odometry courses "
+     << Num(o.course_length_m, 1) << " m";
+  if (o.selection.fixed_forward) {
+    md << "; the fixed forward request " << Num(o.fixed_forward_request, 2)
+       << " m/s, closed and open loop";
+  }
+  return md.str();
+}
+
+}  // namespace
+
+std::string FormatGameHalf(const std::vector<GameHalfResult>& game_half) {
+  std::ostringstream md;
+  md << "## Game half: motor temperatures (simulated)\n\n";
+  if (game_half.empty()) {
+    md << "Not run.\n\n";
+    return md.str();
+  }
+  md << "`scenarios/game_half.yaml`: 10 minutes of mixed walking, the simulated motor heat "
+        "model (doc/simulator.md). The Nao's documented limits: from "
+     << Num(kMotorLimitReduceC, 0) << " °C the robot starts to reduce the joint's stiffness, "
+     << "further at " << Num(kMotorLimitFurtherC, 0) << " °C and " << Num(kMotorLimitStrongC, 0)
+     << " °C.\n\n";
+  md << "| robot | knee at the end, L / R [°C] | against " << Num(kMotorLimitReduceC, 0)
+     << " °C | hottest joint (max °C) | fell |\n|---|---|---|---|---|\n";
+  for (const GameHalfResult& g : game_half) {
+    if (!g.run) {
+      md << "| " << g.robot << " | not run: " << g.note << " | | | |\n";
+      continue;
+    }
+    const double knee = g.knee_max_final_c();
+    std::string verdict = "n/a";
+    if (std::isfinite(knee)) {
+      verdict = knee >= kMotorLimitStrongC    ? "above " + Num(kMotorLimitStrongC, 0) + " °C"
+                : knee >= kMotorLimitFurtherC ? "above " + Num(kMotorLimitFurtherC, 0) + " °C"
+                : knee >= kMotorLimitReduceC
+                    ? "**above: stiffness reduced**"
+                    : Num(kMotorLimitReduceC - knee, 1) + " K below";
+    }
+    md << "| " << g.robot << " | " << Num(g.knee_final_c[0], 1) << " / "
+       << Num(g.knee_final_c[1], 1) << " | " << verdict << " | " << g.hottest_joint << " ("
+       << Num(g.max_joint_temperature_c, 1) << ") | "
+       << (g.fell ? "yes, at " + Num(g.fall_time_s, 1) + " s" : std::string("no")) << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+std::string FormatPopulationMetricsJson(const PopulationResult& pop, const ReportContext& ctx) {
+  const std::vector<PopulationMetric>& metrics = PopulationMetrics();
+  std::vector<std::vector<RobotValue>> values;  // [robot][metric]
+  for (const EvalResult& r : pop.results) values.push_back(ExtractMetrics(r));
+  Json j = Json::Object();
+  j.Set("mode", Json::String("population"));
+  j.Set("simulated", Json::Bool(true));
+  j.Set("seeds", Json::Int(pop.options.seeds));
+  Json robots = Json::Array();
+  for (const PopulationRobot& r : pop.robots) {
+    robots.Push(Json::Object()
+                    .Set("name", Json::String(r.name))
+                    .Set("kind", Json::String(r.kind))
+                    .Set("draw_seed", Json::Int(static_cast<long long>(r.draw_seed)))
+                    .Set("variation_yaml", Json::String(sim::FormatRobotVariationYaml(r.variation))));
+  }
+  j.Set("robots", robots);
+  Json m = Json::Object();
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    const PopulationMetric& pm = metrics[k];
+    std::vector<RobotValue> column;
+    for (const auto& v : values) column.push_back(v[k]);
+    const Aggregate a = AggregateValues(column, pm.higher_is_better);
+    Json per = Json::Object();
+    Json fell = Json::Array();
+    for (std::size_t i = 0; i < pop.robots.size(); ++i) {
+      if (!column[i].measured) continue;
+      per.Set(pop.robots[i].name, PopJson(column[i].value));
+      if (column[i].fell) fell.Push(Json::String(pop.robots[i].name));
+    }
+    Json e = Json::Object();
+    e.Set("label", Json::String(pm.label))
+        .Set("unit", Json::String(pm.unit))
+        .Set("better", Json::String(pm.higher_is_better ? "higher" : "lower"))
+        .Set("median", PopJson(a.median))
+        .Set(pm.higher_is_better ? "p10" : "p90", PopJson(a.bad_percentile))
+        .Set(pm.higher_is_better ? "min" : "max", PopJson(a.worst))
+        .Set("falls", Json::Int(a.falls))
+        .Set("robots", Json::Int(a.robots))
+        .Set("per_robot", per)
+        .Set("fell", fell);
+    m.Set(pm.key, e);
+  }
+  j.Set("metrics", m);
+  Json per_robot = Json::Object();
+  int runs = 0, falls = 0;
+  for (std::size_t i = 0; i < pop.robots.size(); ++i) {
+    const EvalResult& r = pop.results[i];
+    runs += r.runs_total;
+    falls += r.falls_total;
+    Json e = Json::Object();
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      if (values[i][k].measured) e.Set(metrics[k].key, PopJson(values[i][k].value));
+    }
+    Json fb = Json::Object();
+    for (const auto& [group, n] : r.falls_by_group) fb.Set(group, Json::Int(n));
+    e.Set("runs_total", Json::Int(r.runs_total))
+        .Set("falls_total", Json::Int(r.falls_total))
+        .Set("falls_by_group", fb)
+        .Set("details", Json::String("robots/" + RobotSlug(pop.robots[i].name) + "/metrics.json"));
+    per_robot.Set(pop.robots[i].name, e);
+  }
+  j.Set("per_robot", per_robot);
+  Json gh = Json::Array();
+  for (const GameHalfResult& g : pop.game_half) {
+    gh.Push(Json::Object()
+                .Set("robot", Json::String(g.robot))
+                .Set("run", Json::Bool(g.run))
+                .Set("note", Json::String(g.note))
+                .Set("fell", Json::Bool(g.fell))
+                .Set("duration_s", Json::Number(g.duration_s))
+                .Set("hottest_joint", Json::String(g.hottest_joint))
+                .Set("max_joint_temperature_c", Json::Number(g.max_joint_temperature_c))
+                .Set("knee_final_c", Json::Object()
+                                         .Set("LKneePitch", Json::Number(g.knee_final_c[0]))
+                                         .Set("RKneePitch", Json::Number(g.knee_final_c[1]))));
+  }
+  j.Set("game_half", gh);
+  j.Set("motor_limits_c", Json::Object()
+                              .Set("stiffness_reduced", Json::Number(kMotorLimitReduceC))
+                              .Set("further", Json::Number(kMotorLimitFurtherC))
+                              .Set("strong", Json::Number(kMotorLimitStrongC)));
+  const ProtocolOptions& o = pop.options;
+  j.Set("protocol",
+        Json::Object()
+            .Set("ramp_step", Json::Object()
+                                  .Set("forward_mps", Json::Number(o.ramp_step[0]))
+                                  .Set("backward_mps", Json::Number(o.ramp_step[1]))
+                                  .Set("sideways_mps", Json::Number(o.ramp_step[2]))
+                                  .Set("turning_dps", Json::Number(o.ramp_step[3] * kRadToDeg)))
+            .Set("push_bisection_steps", Json::Int(o.push_bisection_steps))
+            .Set("push_first_Ns", Json::Number(o.push_first_Ns))
+            .Set("push_cap_Ns", Json::Number(o.push_cap_Ns))
+            .Set("course_length_m", Json::Number(o.course_length_m))
+            .Set("fixed_forward_request_mps", Json::Number(o.fixed_forward_request)));
+  j.Set("runs_total", Json::Int(runs));
+  j.Set("falls_total", Json::Int(falls));
+  j.Set("workers", Json::Int(o.workers));
+  j.Set("protocol_wall_time_s", Json::Number(pop.wall_time_s));
+  j.Set("total_wall_time_s", Json::Number(ctx.total_wall_s));
+  Json plots = Json::Array();
+  for (const std::string& p : ctx.plots) plots.Push(Json::String(p));
+  j.Set("plot_files", plots);
+  j.Set("machine",
+        Json::Object().Set("nproc", Json::Int(ctx.nproc)).Set("cpu", Json::String(ctx.cpu_model)));
+  j.Set("git_commit", Json::String(ctx.git_commit));
+  j.Set("command", Json::String(ctx.command));
+  return j.Dump();
+}
+
+std::string FormatPopulationReport(const PopulationResult& pop, const ReportContext& ctx) {
+  const std::vector<PopulationMetric>& metrics = PopulationMetrics();
+  std::vector<std::vector<RobotValue>> values;
+  for (const EvalResult& r : pop.results) values.push_back(ExtractMetrics(r));
+  int randoms = 0, runs = 0, falls = 0;
+  for (const PopulationRobot& r : pop.robots) randoms += r.kind == "random" ? 1 : 0;
+  for (const EvalResult& r : pop.results) {
+    runs += r.runs_total;
+    falls += r.falls_total;
+  }
+  std::ostringstream md;
+  md << "# lipmwalk evaluation over a population of simulated robots\n\n";
+  md << "Everything in this report is **simulated** (MuJoCo 2.2.2, a model of the Nao V6 driven "
+        "by lipmwalk; sensor noise on). The population: "
+     << Plural(static_cast<int>(pop.robots.size()), "robot", "robots")
+     << " — the nominal robot, the shipped profiles (config/robot_variations/) and " << randoms
+     << " random robots (DrawRandomVariation, seeds 1.." << randoms
+     << ", spread 1.0; distributions in doc/robot_variation.md). Each robot walks the protocol "
+        "of paper section 4 (details: robots/NAME/metrics.json), reduced for the population: "
+     << ProtocolSettingsText(pop.options)
+     << ". The single-robot protocol (`lipmwalk-eval` without --robots) uses 3 seeds, ramp "
+        "steps of 0.02 m/s and 10 deg/s and 5 bisection steps.\n\n";
+  md << "How to read the table: **median** over the robots; then the **bad end** of the "
+        "population — for a metric where higher is better (speeds, pushes held) the 10th "
+        "percentile (**p10**) and the minimum (**min**); for a metric where lower is better "
+        "(errors, cost) the 90th percentile (**p90**) and the maximum (**max**). Percentiles "
+        "interpolate linearly between robots (numpy's default). **falls**: robots whose "
+        "measurement failed entirely (no ramp point or push held; a CoM, fixed-request or "
+        "course run fell); such a robot enters with the worst possible value (0, or \"fell\" "
+        "for an error), it is not dropped.\n\n";
+  md << "## Population (simulated)\n\n";
+  md << "| Metric | unit | bad end | median | p10 / p90 | min / max (worst) | falls |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    const PopulationMetric& pm = metrics[k];
+    std::vector<RobotValue> column;
+    for (const auto& v : values) column.push_back(v[k]);
+    const Aggregate a = AggregateValues(column, pm.higher_is_better);
+    if (a.robots == 0) continue;
+    md << "| " << pm.label << " | " << pm.unit << " | "
+       << (pm.higher_is_better ? "low (higher is better)" : "high (lower is better)") << " | "
+       << PopNum(a.median, pm.digits) << " | " << (pm.higher_is_better ? "p10 " : "p90 ")
+       << PopNum(a.bad_percentile, pm.digits) << " | " << (pm.higher_is_better ? "min " : "max ")
+       << PopNum(a.worst, pm.digits) << " | " << a.falls << " / " << a.robots << " |\n";
+  }
+  md << "\nRuns: " << runs << ", of which " << falls
+     << " fell (falls at the top of a ramp or a push search are how those searches end). "
+        "Wall time: protocol "
+     << Num(pop.wall_time_s, 0) << " s, total " << Num(ctx.total_wall_s, 0) << " s, "
+     << pop.options.workers << " runs in parallel on " << ctx.nproc << " logical CPUs ("
+     << ctx.cpu_model << ").\n\n";
+  for (const std::string& p : ctx.plots) md << "![" << p << "](" << p << ")\n\n";
+
+  md << "## Per robot (simulated)\n\n";
+  md << "| Metric |";
+  for (const PopulationRobot& r : pop.robots) md << " " << r.name << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < pop.robots.size(); ++i) md << "---|";
+  md << "\n";
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    bool any = false;
+    for (const auto& v : values) any = any || v[k].measured;
+    if (!any) continue;
+    md << "| " << metrics[k].label << " [" << metrics[k].unit << "] |";
+    for (const auto& v : values) {
+      md << " "
+         << (!v[k].measured ? std::string("—")
+             : v[k].fell    ? (metrics[k].higher_is_better ? "**0 (fell)**" : "**fell**")
+                            : Num(v[k].value, metrics[k].digits))
+         << " |";
+    }
+    md << "\n";
+  }
+  md << "| runs that fell / runs |";
+  for (const EvalResult& r : pop.results) md << " " << r.falls_total << " / " << r.runs_total << " |";
+  md << "\n\nThe robots' variations (as `robot_variation` YAML):\n\n";
+  for (const PopulationRobot& r : pop.robots) {
+    md << "- **" << r.name << "**";
+    if (r.variation.IsNominal()) {
+      md << ": the nominal robot\n";
+      continue;
+    }
+    std::string yaml = sim::FormatRobotVariationYaml(r.variation);
+    std::string flat;
+    std::istringstream in(yaml);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      flat += (flat.empty() ? "" : "; ") + line;
+    }
+    md << ": `" << flat << "`\n";
+  }
+  md << "\n" << FormatGameHalf(pop.game_half);
+  md << PaperSection();
+  md << "## Reproduce\n\n";
+  md << "- Command: `" << ctx.command << "`\n";
+  md << "- Git commit: " << ctx.git_commit << "\n";
+  md << "- Per robot: robots/NAME/metrics.json (the single-robot keys and details), "
+        "robots/NAME/scenarios/*.yaml (one run per class, with its `robot_variation`; "
+        "`lipmwalk-sim FILE --out OUT`).\n";
+  return md.str();
+}
+
+std::string FormatSensitivityJson(const std::vector<SensitivityRow>& rows,
+                                  const ReportContext& ctx) {
+  Json j = Json::Object();
+  j.Set("mode", Json::String("sensitivity"));
+  j.Set("simulated", Json::Bool(true));
+  const ProtocolOptions* o = rows.empty() ? nullptr : &rows.front().result.options;
+  j.Set("seeds", Json::Int(o != nullptr ? o->seeds : 0));
+  j.Set("fixed_forward_request_mps", Json::Number(o != nullptr ? o->fixed_forward_request : kNaN));
+  j.Set("push_bisection_steps", Json::Int(o != nullptr ? o->push_bisection_steps : 0));
+  Json cases = Json::Array();
+  int runs = 0;
+  for (const SensitivityRow& row : rows) {
+    const EvalResult& r = row.result;
+    runs += r.runs_total;
+    Json loops = Json::Object();
+    for (int loop = 0; loop < 2; ++loop) {
+      const FixedRequestResult& f = r.fixed_forward[loop];
+      const PushResult* p = FindPush(r, PushAxis::kLateral, loop == 0, false);
+      loops.Set(loop == 0 ? "closed_loop" : "open_loop",
+                Json::Object()
+                    .Set("forward_speed_mps", Json::Number(f.speed_mean))
+                    .Set("forward_com_error_y_mm", Json::Number(f.com_error_y_mm))
+                    .Set("forward_seeds", Json::Int(f.seeds))
+                    .Set("forward_falls", Json::Int(f.falls))
+                    .Set("lateral_push_held_Ns",
+                         Json::Number(p != nullptr ? p->search.LargestHolding() : kNaN))
+                    .Set("lateral_push_resolution_Ns",
+                         Json::Number(p != nullptr ? p->search.Resolution() : kNaN)));
+    }
+    cases.Push(Json::Object()
+                   .Set("field", Json::String(row.c.field))
+                   .Set("value", Json::String(row.c.value))
+                   .Set("variation_yaml",
+                        Json::String(sim::FormatRobotVariationYaml(row.c.variation)))
+                   .Set("results", loops)
+                   .Set("runs_total", Json::Int(r.runs_total))
+                   .Set("falls_total", Json::Int(r.falls_total)));
+  }
+  j.Set("cases", cases);
+  j.Set("runs_total", Json::Int(runs));
+  j.Set("total_wall_time_s", Json::Number(ctx.total_wall_s));
+  j.Set("machine",
+        Json::Object().Set("nproc", Json::Int(ctx.nproc)).Set("cpu", Json::String(ctx.cpu_model)));
+  j.Set("git_commit", Json::String(ctx.git_commit));
+  j.Set("command", Json::String(ctx.command));
+  return j.Dump();
+}
+
+std::string FormatSensitivityReport(const std::vector<SensitivityRow>& rows,
+                                    const ReportContext& ctx) {
+  std::ostringstream md;
+  int runs = 0;
+  for (const SensitivityRow& row : rows) runs += row.result.runs_total;
+  md << "# Sensitivity of the simulated robot to its imperfections\n\n";
+  md << FormatSensitivityTable(rows) << "\n";
+  md << "Runs: " << runs << "; wall time " << Num(ctx.total_wall_s, 0) << " s on " << ctx.nproc
+     << " logical CPUs (" << ctx.cpu_model << ").\n\n";
+  md << "## Reproduce\n\n- Command: `" << ctx.command << "`\n- Git commit: " << ctx.git_commit
+     << "\n";
   return md.str();
 }
 

@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "eval/population.h"
 #include "eval/protocol.h"
+#include "eval/sensitivity.h"
 
 namespace lipmwalk::eval {
 
@@ -52,6 +54,28 @@ std::string FormatMetricsJson(const EvalResult& result, const ReportContext& con
 
 /// report.md.
 std::string FormatReport(const EvalResult& result, const ReportContext& context);
+
+/// metrics.json of a population run (lipmwalk-eval --robots): "mode": "population", the robots
+/// (name, kind, draw seed, variation as YAML), "metrics": per key of PopulationMetrics() its
+/// label, unit, "better" ("higher" / "lower"), the median, the bad-end percentile ("p10" for
+/// higher-is-better, "p90" for lower-is-better), the worst robot ("min" / "max"), "falls",
+/// "robots" and "per_robot" (name -> value; null where the robot fell), then "per_robot" (name
+/// -> every metric, its runs and falls), "game_half", the protocol's settings, the cost and the
+/// machine. Values that are a fall (+inf) are null.
+std::string FormatPopulationMetricsJson(const PopulationResult& pop, const ReportContext& context);
+
+/// report.md of a population run: the population table (simulated), per-robot values, the game
+/// half's motor temperatures, the paper's real-robot figures in a separate section.
+std::string FormatPopulationReport(const PopulationResult& pop, const ReportContext& context);
+
+/// metrics.json and report.md of `lipmwalk-eval --sensitivity`.
+std::string FormatSensitivityJson(const std::vector<SensitivityRow>& rows,
+                                  const ReportContext& context);
+std::string FormatSensitivityReport(const std::vector<SensitivityRow>& rows,
+                                    const ReportContext& context);
+
+/// The game half's section of a report (markdown), knee temperatures against the Nao's limits.
+std::string FormatGameHalf(const std::vector<GameHalfResult>& game_half);
 
 /// Writes DIR/series/fig9_on_the_spot.csv, fig10_push.csv, course_straight.csv, course_L.csv
 /// (header row; t, com_expected_y, com_measured_y, gt_x, gt_y, gt_yaw, odom_x, odom_y,

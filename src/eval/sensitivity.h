@@ -1,0 +1,50 @@
+// The sensitivity table (`lipmwalk-eval --sensitivity`): one field of the robot's variation at a
+// time, at each end of its documented range (doc/robot_variation.md), against the nominal robot.
+// Per case a reduced protocol (SensitivityOptions): the forward walk at a fixed request (speed
+// and CoM y-error, closed and open loop) and the largest lateral push held on the spot, closed
+// and open loop. Everything is simulated.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eval/protocol.h"
+#include "sim/robot_variation.h"
+
+namespace lipmwalk::eval {
+
+/// One row of the table: a single field changed from the nominal robot.
+struct SensitivityCase {
+  std::string field;  ///< the robot_variation key ("link_mass_scale.Torso"); "nominal" for none
+  std::string value;  ///< the value in words, with unit ("x1.10", "+1.0 cm", "1.4 deg")
+  sim::RobotVariation variation;
+};
+
+/// The nominal robot first, then for each field its two range ends (one where the other end is
+/// the nominal value): torso mass x0.9 / x1.1; torso CoM x and y -1 / +1 cm; leg encoder offsets
+/// -1.5 / +1.5 deg on LHipRoll, on LAnklePitch, and on every leg joint at once (the same signed
+/// offset); leg backlash 1.4 deg (0 is the nominal); leg servo strength x0.7; leg armature x0.5 / x2; leg friction x0.5 / x2; floor friction 0.5 / 0.9; IMU
+/// roll and pitch bias -0.01 / +0.01 rad; extra latency 24 ms (0 is the nominal).
+std::vector<SensitivityCase> SensitivityCases();
+
+/// The reduced protocol of each case: `seeds` seeds, only the fixed forward request (0.30 m/s)
+/// and the lateral push on the spot (closed and open loop), 4 bisection steps.
+ProtocolOptions SensitivityOptions(int seeds);
+
+struct SensitivityRow {
+  SensitivityCase c;
+  EvalResult result;
+};
+
+/// Runs every case in turn. @throws std::exception if a run fails
+std::vector<SensitivityRow> RunSensitivity(const std::vector<SensitivityCase>& cases,
+                                           const ProtocolOptions& options,
+                                           const std::function<void(const std::string&)>& log = {});
+
+/// The markdown table: per case the forward speed at the request and the CoM y-error (closed,
+/// open loop), the lateral push held (closed, open), each with its change against the nominal
+/// row, and the falls. Labelled simulated.
+std::string FormatSensitivityTable(const std::vector<SensitivityRow>& rows);
+
+}  // namespace lipmwalk::eval
