@@ -252,11 +252,11 @@ int main(int argc, char** argv) {
   }
   const bool render = video < 0 ? !quick && robots < 0 && !sensitivity : video == 1;
 
-  ev::ProtocolOptions options =
-      sensitivity    ? ev::SensitivityOptions(seeds > 0 ? seeds : 2)
-      : robots >= 0  ? ev::ProtocolOptions::Population(seeds > 0 ? seeds : 2)
-      : quick        ? ev::ProtocolOptions::Quick()
-                     : ev::ProtocolOptions::Full();
+  ev::ProtocolOptions options = sensitivity ? ev::SensitivityOptions(seeds > 0 ? seeds : 2)
+                                : robots >= 0
+                                    ? ev::ProtocolOptions::Population(seeds > 0 ? seeds : 2)
+                                : quick ? ev::ProtocolOptions::Quick()
+                                        : ev::ProtocolOptions::Full();
   if (seeds > 0) options.seeds = seeds;
   if (jobs > 0) options.workers = jobs;
   options.param_files = param_files;

@@ -106,23 +106,24 @@ const std::vector<PopulationMetric>& PopulationMetrics() {
         {"com_error_y_mm.max_forward", "CoM y-error at the highest holding forward request", "mm",
          false, 2},
     };
-    const char* conditions[4][2] = {{"push_max_Ns", "on the spot, closed loop"},
-                                    {"push_max_Ns_open_loop", "on the spot, open loop"},
-                                    {"push_max_Ns_half_speed", "at half speed, closed loop"},
-                                    {"push_max_Ns_half_speed_open_loop", "at half speed, open loop"}};
+    const char* conditions[4][2] = {
+        {"push_max_Ns", "on the spot, closed loop"},
+        {"push_max_Ns_open_loop", "on the spot, open loop"},
+        {"push_max_Ns_half_speed", "at half speed, closed loop"},
+        {"push_max_Ns_half_speed_open_loop", "at half speed, open loop"}};
     for (const auto& c : conditions) {
       for (int a = 0; a < kNumPushAxes; ++a) {
         const std::string axis = PushAxisName(static_cast<PushAxis>(a));
-        m.push_back({std::string(c[0]) + "." + axis,
-                     "largest push held, " + axis + ", " + c[1], "N s", true, 3});
+        m.push_back({std::string(c[0]) + "." + axis, "largest push held, " + axis + ", " + c[1],
+                     "N s", true, 3});
       }
     }
     m.push_back({"odometry_error_pct", "odometry end-position error (mean of 2 courses)",
                  "% of distance", false, 2});
-    m.push_back({"odometry_error_deg", "odometry end-heading error (mean of 2 courses)", "deg",
-                 false, 2});
-    m.push_back({"engine_cycle_us_median", "WalkingEngine::Update per cycle, median", "us", false,
-                 2});
+    m.push_back(
+        {"odometry_error_deg", "odometry end-heading error (mean of 2 courses)", "deg", false, 2});
+    m.push_back(
+        {"engine_cycle_us_median", "WalkingEngine::Update per cycle, median", "us", false, 2});
     return m;
   }();
   return metrics;
@@ -169,10 +170,9 @@ std::vector<RobotValue> ExtractMetrics(const EvalResult& r) {
   }
   if (sel.odometry && r.courses.size() == 2) {
     const bool fell = r.courses[0].falls > 0 || r.courses[1].falls > 0;
-    v.push_back(Lower(0.5 * (r.courses[0].position_pct_mean + r.courses[1].position_pct_mean),
-                      fell));
     v.push_back(
-        Lower(0.5 * (r.courses[0].heading_deg_mean + r.courses[1].heading_deg_mean), fell));
+        Lower(0.5 * (r.courses[0].position_pct_mean + r.courses[1].position_pct_mean), fell));
+    v.push_back(Lower(0.5 * (r.courses[0].heading_deg_mean + r.courses[1].heading_deg_mean), fell));
   } else {
     v.push_back(NotMeasured());
     v.push_back(NotMeasured());

@@ -27,8 +27,8 @@ namespace lipmwalk::eval {
 
 /// One simulated robot of the population.
 struct PopulationRobot {
-  std::string name;  ///< "nominal", a profile name ("worn"), "random:<seed>"
-  std::string kind;  ///< "nominal", "profile", "random"
+  std::string name;             ///< "nominal", a profile name ("worn"), "random:<seed>"
+  std::string kind;             ///< "nominal", "profile", "random"
   std::uint64_t draw_seed = 0;  ///< DrawRandomVariation's seed (random robots), else 0
   sim::RobotVariation variation;
 };

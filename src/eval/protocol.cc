@@ -331,8 +331,10 @@ EvalResult RunProtocol(const ProtocolOptions& options,
                               options.ramp_failures_to_stop);
     auto e = std::make_unique<RampExperiment>(&result.ramps.back(), options, params, limits);
     ramps.push_back(e.get());
-    if (sel.ramps[d]) experiments.push_back(std::move(e));
-    else owned_unused.push_back(std::move(e));
+    if (sel.ramps[d])
+      experiments.push_back(std::move(e));
+    else
+      owned_unused.push_back(std::move(e));
   }
 
   // CoM y-error on the spot and at 10 cm/s
@@ -379,11 +381,10 @@ EvalResult RunProtocol(const ProtocolOptions& options,
       const double v = options.fixed_forward_request;
       std::vector<RunSpec> runs;
       for (int s = 1; s <= options.seeds; ++s) {
-        RunSpec spec =
-            WalkRun(std::string("fixed_forward_") + (loop == 0 ? "closed_" : "open_") +
-                        Fixed(v, 3) + "mps" + SeedSuffix(s),
-                    "fixed_forward", DirectionSpeed(Direction::kForward, v),
-                    ForwardParams(params, limits, v), s);
+        RunSpec spec = WalkRun(std::string("fixed_forward_") + (loop == 0 ? "closed_" : "open_") +
+                                   Fixed(v, 3) + "mps" + SeedSuffix(s),
+                               "fixed_forward", DirectionSpeed(Direction::kForward, v),
+                               ForwardParams(params, limits, v), s);
         if (loop == 1) SetOpenLoop(&spec);
         runs.push_back(spec);
       }

@@ -714,9 +714,8 @@ std::string FormatGameHalf(const std::vector<GameHalfResult>& game_half) {
     if (std::isfinite(knee)) {
       verdict = knee >= kMotorLimitStrongC    ? "above " + Num(kMotorLimitStrongC, 0) + " °C"
                 : knee >= kMotorLimitFurtherC ? "above " + Num(kMotorLimitFurtherC, 0) + " °C"
-                : knee >= kMotorLimitReduceC
-                    ? "**above: stiffness reduced**"
-                    : Num(kMotorLimitReduceC - knee, 1) + " K below";
+                : knee >= kMotorLimitReduceC  ? "**above: stiffness reduced**"
+                                              : Num(kMotorLimitReduceC - knee, 1) + " K below";
     }
     md << "| " << g.robot << " | " << Num(g.knee_final_c[0], 1) << " / "
        << Num(g.knee_final_c[1], 1) << " | " << verdict << " | " << g.hottest_joint << " ("
@@ -737,11 +736,12 @@ std::string FormatPopulationMetricsJson(const PopulationResult& pop, const Repor
   j.Set("seeds", Json::Int(pop.options.seeds));
   Json robots = Json::Array();
   for (const PopulationRobot& r : pop.robots) {
-    robots.Push(Json::Object()
-                    .Set("name", Json::String(r.name))
-                    .Set("kind", Json::String(r.kind))
-                    .Set("draw_seed", Json::Int(static_cast<long long>(r.draw_seed)))
-                    .Set("variation_yaml", Json::String(sim::FormatRobotVariationYaml(r.variation))));
+    robots.Push(
+        Json::Object()
+            .Set("name", Json::String(r.name))
+            .Set("kind", Json::String(r.kind))
+            .Set("draw_seed", Json::Int(static_cast<long long>(r.draw_seed)))
+            .Set("variation_yaml", Json::String(sim::FormatRobotVariationYaml(r.variation))));
   }
   j.Set("robots", robots);
   Json m = Json::Object();
@@ -911,7 +911,8 @@ std::string FormatPopulationReport(const PopulationResult& pop, const ReportCont
     md << "\n";
   }
   md << "| runs that fell / runs |";
-  for (const EvalResult& r : pop.results) md << " " << r.falls_total << " / " << r.runs_total << " |";
+  for (const EvalResult& r : pop.results)
+    md << " " << r.falls_total << " / " << r.runs_total << " |";
   md << "\n\nThe robots' variations (as `robot_variation` YAML):\n\n";
   for (const PopulationRobot& r : pop.robots) {
     md << "- **" << r.name << "**";
@@ -969,14 +970,14 @@ std::string FormatSensitivityJson(const std::vector<SensitivityRow>& rows,
                     .Set("lateral_push_resolution_Ns",
                          Json::Number(p != nullptr ? p->search.Resolution() : kNaN)));
     }
-    cases.Push(Json::Object()
-                   .Set("field", Json::String(row.c.field))
-                   .Set("value", Json::String(row.c.value))
-                   .Set("variation_yaml",
-                        Json::String(sim::FormatRobotVariationYaml(row.c.variation)))
-                   .Set("results", loops)
-                   .Set("runs_total", Json::Int(r.runs_total))
-                   .Set("falls_total", Json::Int(r.falls_total)));
+    cases.Push(
+        Json::Object()
+            .Set("field", Json::String(row.c.field))
+            .Set("value", Json::String(row.c.value))
+            .Set("variation_yaml", Json::String(sim::FormatRobotVariationYaml(row.c.variation)))
+            .Set("results", loops)
+            .Set("runs_total", Json::Int(r.runs_total))
+            .Set("falls_total", Json::Int(r.falls_total)));
   }
   j.Set("cases", cases);
   j.Set("runs_total", Json::Int(runs));

@@ -90,12 +90,17 @@ std::vector<SensitivityCase> SensitivityCases() {
     add("joint_offset_rad.legs", Text("%+.1f deg", deg),
         [&](sim::RobotVariation* v) { SetLegs(&v->joint_offset_rad, deg * kDegToRad); });
   }
-  // the other end, 0, is the nominal robot (RobotVariation's backlash defaults to none)
-  add("backlash_rad.legs", "1.4 deg",
-      [](sim::RobotVariation* v) { SetLegs(&v->backlash_rad, 1.4 * kDegToRad); });
-  add("servo_strength_scale.legs", "x0.70",
-      [](sim::RobotVariation* v) { SetLegs(&v->servo_strength_scale, 0.7); });
-  for (double k : {0.5, 2.0}) {
+  // B-Human's joint-play scale, 0.5 (good) .. 1.4 deg (bad); the nominal robot has none
+  for (double deg : {0.5, 1.4}) {
+    add("backlash_rad.legs", Text("%.1f deg", deg),
+        [&](sim::RobotVariation* v) { SetLegs(&v->backlash_rad, deg * kDegToRad); });
+  }
+  // +-2 sigma of the draw (the datasheet's +-8 % stall torque), and weak_knees' 0.7
+  for (double k : {0.7, 0.92, 1.08}) {
+    add("servo_strength_scale.legs", Text("x%.2f", k),
+        [&](sim::RobotVariation* v) { SetLegs(&v->servo_strength_scale, k); });
+  }
+  for (double k : {0.9, 1.1}) {  // +-2 sigma of the draw
     add("armature_scale.legs", Text("x%.1f", k),
         [&](sim::RobotVariation* v) { SetLegs(&v->armature_scale, k); });
   }
@@ -104,15 +109,20 @@ std::vector<SensitivityCase> SensitivityCases() {
         [&](sim::RobotVariation* v) { SetLegs(&v->joint_friction_scale, k); });
   }
   for (double mu : {0.5, 0.9}) {
-    add("floor_friction", Text("%.1f", mu), [&](sim::RobotVariation* v) { v->floor_friction = mu; });
+    add("floor_friction", Text("%.1f", mu),
+        [&](sim::RobotVariation* v) { v->floor_friction = mu; });
   }
   for (int axis : {0, 1}) {
     for (double b : {-0.01, 0.01}) {
-      add(std::string("imu_angle_bias_rad.") + (axis == 0 ? "roll" : "pitch"),
-          Text("%+.2f rad", b), [&](sim::RobotVariation* v) { v->imu_angle_bias_rad[axis] = b; });
+      add(std::string("imu_angle_bias_rad.") + (axis == 0 ? "roll" : "pitch"), Text("%+.2f rad", b),
+          [&](sim::RobotVariation* v) { v->imu_angle_bias_rad[axis] = b; });
     }
   }
-  add("extra_latency_s", "24 ms", [](sim::RobotVariation* v) { v->extra_latency_s = 0.024; });
+  // the draw's range is 0 .. 6 ms; 24 ms (two engine cycles) as a stress beyond it
+  for (double ms : {6.0, 24.0}) {
+    add("extra_latency_s", Text("%.0f ms", ms),
+        [&](sim::RobotVariation* v) { v->extra_latency_s = 1e-3 * ms; });
+  }
   return cases;
 }
 
@@ -155,7 +165,9 @@ std::string FormatSensitivityTable(const std::vector<SensitivityRow>& rows) {
     if (r.c.field == "nominal") nominal = &r.result;
   }
   const auto speed = [](const EvalResult& r, int loop) { return r.fixed_forward[loop].speed_mean; };
-  const auto com = [](const EvalResult& r, int loop) { return r.fixed_forward[loop].com_error_y_mm; };
+  const auto com = [](const EvalResult& r, int loop) {
+    return r.fixed_forward[loop].com_error_y_mm;
+  };
   const double request = rows.empty() ? kNaN : rows.front().result.fixed_forward[0].request;
   const int seeds = rows.empty() ? 0 : rows.front().result.options.seeds;
   md << "*Simulated* (MuJoCo Nao V6, sensor noise on, " << seeds
@@ -177,13 +189,14 @@ std::string FormatSensitivityTable(const std::vector<SensitivityRow>& rows) {
        << row.c.value;
     for (int loop = 0; loop < 2; ++loop) {
       const FixedRequestResult& f = r.fixed_forward[loop];
-      md << " | " << Cell(speed(r, loop), ref(nominal ? speed(*nominal, loop) : kNaN), 3,
-                          f.run() && !f.holds());
+      md << " | "
+         << Cell(speed(r, loop), ref(nominal ? speed(*nominal, loop) : kNaN), 3,
+                 f.run() && !f.holds());
     }
     for (int loop = 0; loop < 2; ++loop) {
       const FixedRequestResult& f = r.fixed_forward[loop];
-      md << " | " << Cell(com(r, loop), ref(nominal ? com(*nominal, loop) : kNaN), 2,
-                          f.run() && !f.holds());
+      md << " | "
+         << Cell(com(r, loop), ref(nominal ? com(*nominal, loop) : kNaN), 2, f.run() && !f.holds());
     }
     for (bool closed : {true, false}) {
       const double v = PushHeld(r, closed);

@@ -21,11 +21,13 @@ struct SensitivityCase {
   sim::RobotVariation variation;
 };
 
-/// The nominal robot first, then for each field its two range ends (one where the other end is
-/// the nominal value): torso mass x0.9 / x1.1; torso CoM x and y -1 / +1 cm; leg encoder offsets
-/// -1.5 / +1.5 deg on LHipRoll, on LAnklePitch, and on every leg joint at once (the same signed
-/// offset); leg backlash 1.4 deg (0 is the nominal); leg servo strength x0.7; leg armature x0.5 / x2; leg friction x0.5 / x2; floor friction 0.5 / 0.9; IMU
-/// roll and pitch bias -0.01 / +0.01 rad; extra latency 24 ms (0 is the nominal).
+/// The nominal robot first, then for each field the ends of its range in DrawRandomVariation's
+/// distributions (doc/robot_variation.md; about 2-3 sigma for the normal ones): torso mass
+/// x0.9 / x1.1; torso CoM x and y -1 / +1 cm; leg encoder offsets -1.5 / +1.5 deg (3 sigma) on
+/// LHipRoll, on LAnklePitch, and on every leg joint at once (the same signed offset); leg
+/// backlash 0.5 / 1.4 deg; leg servo strength x0.92 / x1.08 and weak_knees' x0.7; leg armature
+/// x0.9 / x1.1; leg friction x0.5 / x2; floor friction 0.5 / 0.9; IMU roll and pitch bias
+/// -0.01 / +0.01 rad; extra latency 6 ms (the range is 0 .. 6 ms) and 24 ms (a stress).
 std::vector<SensitivityCase> SensitivityCases();
 
 /// The reduced protocol of each case: `seeds` seeds, only the fixed forward request (0.30 m/s)

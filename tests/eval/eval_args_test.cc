@@ -29,12 +29,11 @@ int RunEval(const std::string& args, bool* created) {
 }
 
 GTEST_TEST(EvalArgsTest, BadValuesAreRejectedBeforeTheOutputDirectoryIsCreated) {
-  for (const char* args :
-       {"--robots -1", "--robots x", "--robots 3x", "--robots 201", "--robots", "--seeds 0",
-        "--seeds 21", "--seeds 1.5", "--seeds ''", "--jobs 0", "--jobs two",
-        "--robots 2 --sensitivity", "--robots 2 --quick", "--sensitivity --quick",
-        "--robots 1 --video", "--no-game-half", "--params /nonexistent/overlay.yaml",
-        "--robotz 2"}) {
+  for (const char* args : {"--robots -1", "--robots x", "--robots 3x", "--robots 201", "--robots",
+                           "--seeds 0", "--seeds 21", "--seeds 1.5", "--seeds ''", "--jobs 0",
+                           "--jobs two", "--robots 2 --sensitivity", "--robots 2 --quick",
+                           "--sensitivity --quick", "--robots 1 --video", "--no-game-half",
+                           "--params /nonexistent/overlay.yaml", "--robotz 2"}) {
     bool created = true;
     EXPECT_EQ(RunEval(args, &created), 2) << args;
     EXPECT_FALSE(created) << args;

@@ -57,7 +57,7 @@ GTEST_TEST(PopulationTest, HigherIsBetterReportsTheLowEndAndCountsFallsAsZero) {
       {Value(0.30), Value(0.35), Value(0.40), Value(0.25), Value(0.99, true), RobotValue{}}, true);
   EXPECT_EQ(a.robots, 5);  // the unmeasured one is not counted
   EXPECT_EQ(a.falls, 1);
-  EXPECT_DOUBLE_EQ(a.median, 0.30);  // sorted 0, 0.25, 0.30, 0.35, 0.40
+  EXPECT_DOUBLE_EQ(a.median, 0.30);                  // sorted 0, 0.25, 0.30, 0.35, 0.40
   EXPECT_NEAR(a.bad_percentile, 0.4 * 0.25, 1e-12);  // h = 0.4: 0 + 0.4 * 0.25
   EXPECT_DOUBLE_EQ(a.worst, 0.0);
   EXPECT_DOUBLE_EQ(a.best, 0.40);
@@ -86,7 +86,8 @@ GTEST_TEST(PopulationTest, LowerIsBetterReportsTheHighEndAndAFallIsTheWorst) {
 EvalResult Synthetic() {
   EvalResult r;
   r.options = ProtocolOptions::Population(2);
-  for (int d = 0; d < kNumDirections; ++d) r.ramps.emplace_back(static_cast<Direction>(d), 0.1, 0.3, 1);
+  for (int d = 0; d < kNumDirections; ++d)
+    r.ramps.emplace_back(static_cast<Direction>(d), 0.1, 0.3, 1);
   RampPoint held;
   held.seeds = 2;
   held.measured_mean = 0.2;
@@ -204,7 +205,10 @@ GTEST_TEST(PopulationTest, TheScenarioTextCarriesTheRobotsVariation) {
   const sim::RobotVariation v = sim::DrawRandomVariation(5, 1.0);
   const RunSpec spec = WalkRun("w", "g", {0.1, 0.0, 0.0}, "{}", 1);
   const sim::Scenario s = sim::ParseScenario(spec.yaml + VariationScenarioText(v), "w.yaml");
-  EXPECT_EQ(sim::FormatRobotVariationYaml(s.variation), sim::FormatRobotVariationYaml(v));
+  // the same fields (the name, in the first comment line, becomes "custom")
+  const auto fields = [](const std::string& yaml) { return yaml.substr(yaml.find('\n')); };
+  EXPECT_EQ(fields(sim::FormatRobotVariationYaml(s.variation)),
+            fields(sim::FormatRobotVariationYaml(v)));
   for (int j = 0; j < kNumLolaJoints; ++j) {
     EXPECT_NEAR(s.variation.joint_offset_rad[j], v.joint_offset_rad[j], 1e-9) << j;
     EXPECT_NEAR(s.variation.servo_strength_scale[j], v.servo_strength_scale[j], 1e-9) << j;

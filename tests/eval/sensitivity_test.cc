@@ -76,8 +76,9 @@ GTEST_TEST(SensitivityTest, TheEndsAreTheDocumentedRanges) {
   }
   EXPECT_DOUBLE_EQ(weak.servo_strength_scale[Index(Joint::kLShoulderPitch)], 1.0);
   EXPECT_DOUBLE_EQ(weak.servo_strength_scale[Index(Joint::kHeadYaw)], 1.0);
-  EXPECT_NEAR(Find(c, "backlash_rad.legs", "1.4 deg").variation.backlash_rad[Index(Joint::kLKneePitch)],
-              1.4 * kDeg, 1e-12);
+  EXPECT_NEAR(
+      Find(c, "backlash_rad.legs", "1.4 deg").variation.backlash_rad[Index(Joint::kLKneePitch)],
+      1.4 * kDeg, 1e-12);
   EXPECT_DOUBLE_EQ(Find(c, "floor_friction", "0.5").variation.floor_friction, 0.5);
   EXPECT_DOUBLE_EQ(Find(c, "imu_angle_bias_rad.pitch", "+0.01 rad").variation.imu_angle_bias_rad[1],
                    0.01);
@@ -112,9 +113,9 @@ GTEST_TEST(SensitivityTest, TheTableShowsTheChangeAgainstTheNominalRow) {
   const std::string md = FormatSensitivityTable(rows);
   EXPECT_NE(md.find("*Simulated*"), std::string::npos);
   EXPECT_NE(md.find("| *nominal* | - | 0.350 | 0.360 | 2.00 | 2.50 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| `" + cases[1].field + "` | " + cases[1].value +
-                    " | 0.330 (-0.020) | **fell** |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| `" + cases[1].field + "` | " + cases[1].value + " | 0.330 (-0.020) | **fell** |"),
+      std::string::npos)
       << md;
 }
 
