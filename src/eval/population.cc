@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -266,24 +267,29 @@ PopulationResult RunPopulation(const std::vector<PopulationRobot>& robots,
   PopulationResult pop;
   pop.robots = robots;
   pop.options = options;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
+  // one robot per worker, each robot's runs one at a time: no core waits for the last run of a
+  // round (a ramp's tail has a run per seed only)
+  pop.results.resize(robots.size());
+  std::mutex log_mutex;
+  const auto say = [&](const std::string& line) {
+    const std::lock_guard<std::mutex> lock(log_mutex);
+    if (log) log(line);
+  };
+  ForEachInParallel(static_cast<int>(robots.size()), options.workers, [&](int i) {
     ProtocolOptions o = options;
+    o.workers = 1;
     o.variation = robots[i].variation;
     o.run_name_prefix = RobotSlug(robots[i].name) + "__";
-    if (log) {
-      log("robot " + std::to_string(i + 1) + "/" + std::to_string(robots.size()) + ": " +
-          robots[i].name);
-    }
+    say("robot " + std::to_string(i + 1) + "/" + std::to_string(robots.size()) + ": " +
+        robots[i].name);
     const Clock::time_point t0 = Clock::now();
-    pop.results.push_back(RunProtocol(o, log));
-    if (log) {
-      char buf[160];
-      std::snprintf(buf, sizeof(buf), "robot %s: %d runs, %d fell, %.1f s", robots[i].name.c_str(),
-                    pop.results.back().runs_total, pop.results.back().falls_total,
-                    std::chrono::duration<double>(Clock::now() - t0).count());
-      log(buf);
-    }
-  }
+    pop.results[i] = RunProtocol(o);
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "robot %s: %d runs, %d fell, %.1f s", robots[i].name.c_str(),
+                  pop.results[i].runs_total, pop.results[i].falls_total,
+                  std::chrono::duration<double>(Clock::now() - t0).count());
+    say(buf);
+  });
   pop.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return pop;
 }

@@ -122,8 +122,8 @@ struct PopulationResult {
   double wall_time_s = 0.0;  ///< of RunPopulation
 };
 
-/// Runs the protocol on every robot in turn (each round in parallel over options.workers).
-/// `log` gets a line per robot and per round.
+/// Runs the protocol on every robot, options.workers robots at a time (each robot's runs one
+/// after the other). `log` gets a line when a robot starts and when it is done.
 /// @throws std::exception if a run fails
 PopulationResult RunPopulation(const std::vector<PopulationRobot>& robots,
                                const ProtocolOptions& options,

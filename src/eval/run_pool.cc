@@ -1,11 +1,13 @@
 #include "eval/run_pool.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "eval/odometry_error.h"
 #include "sim/scenario.h"
@@ -64,6 +66,30 @@ std::vector<RunOutcome> RunAll(const std::vector<RunSpec>& specs, int workers) {
   for (std::thread& t : threads) t.join();
   if (failed) throw std::runtime_error(error);
   return outcomes;
+}
+
+void ForEachInParallel(int n, int workers, const std::function<void(int)>& fn) {
+  if (workers < 1) throw std::invalid_argument("ForEachInParallel: workers must be >= 1");
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (int i = next++; i < n && !failed; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!failed) error = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int w = 1; w < std::min(workers, n); ++w) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 int DefaultWorkers() {

@@ -3,6 +3,7 @@
 // serialised inside MuJoCo). No files are written.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,10 @@ RunOutcome RunOne(const RunSpec& spec, const sim::RunOptions& base = sim::RunOpt
 /// Runs every spec, at most `workers` at a time (>= 1). Outcomes come in the order of the specs.
 /// @throws std::runtime_error naming the spec, after all workers stopped, if any run failed
 std::vector<RunOutcome> RunAll(const std::vector<RunSpec>& specs, int workers);
+
+/// Calls fn(0) .. fn(n - 1), at most `workers` (>= 1) at a time, each index once, on worker
+/// threads (the calling thread is one). After all stopped, rethrows the first exception.
+void ForEachInParallel(int n, int workers, const std::function<void(int)>& fn);
 
 /// The default number of workers: std::thread::hardware_concurrency(), at least 1.
 int DefaultWorkers();

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <sstream>
 
+#include "eval/run_pool.h"
 #include "lipmwalk/joints.h"
 
 namespace lipmwalk::eval {
@@ -144,17 +146,22 @@ ProtocolOptions SensitivityOptions(int seeds) {
 std::vector<SensitivityRow> RunSensitivity(const std::vector<SensitivityCase>& cases,
                                            const ProtocolOptions& options,
                                            const std::function<void(const std::string&)>& log) {
-  std::vector<SensitivityRow> rows;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
+  // one case per worker, each case's runs one at a time (no core waits for a round's last run)
+  std::vector<SensitivityRow> rows(cases.size());
+  std::mutex log_mutex;
+  ForEachInParallel(static_cast<int>(cases.size()), options.workers, [&](int i) {
     ProtocolOptions o = options;
+    o.workers = 1;
     o.variation = cases[i].variation;
     o.run_name_prefix = "sens" + std::to_string(i) + "__";
+    rows[i] = {cases[i], RunProtocol(o)};
+    const std::lock_guard<std::mutex> lock(log_mutex);
     if (log) {
-      log("case " + std::to_string(i + 1) + "/" + std::to_string(cases.size()) + ": " +
-          cases[i].field + " " + cases[i].value);
+      log("case " + std::to_string(i + 1) + "/" + std::to_string(cases.size()) +
+          " done: " + cases[i].field + " " + cases[i].value + ", " +
+          std::to_string(rows[i].result.runs_total) + " runs");
     }
-    rows.push_back({cases[i], RunProtocol(o, {})});
-  }
+  });
   return rows;
 }
 

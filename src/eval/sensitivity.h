@@ -39,7 +39,8 @@ struct SensitivityRow {
   EvalResult result;
 };
 
-/// Runs every case in turn. @throws std::exception if a run fails
+/// Runs every case, options.workers cases at a time (each case's runs one after the other).
+/// @throws std::exception if a run fails
 std::vector<SensitivityRow> RunSensitivity(const std::vector<SensitivityCase>& cases,
                                            const ProtocolOptions& options,
                                            const std::function<void(const std::string&)>& log = {});

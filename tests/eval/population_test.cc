@@ -216,6 +216,37 @@ GTEST_TEST(PopulationTest, TheScenarioTextCarriesTheRobotsVariation) {
   EXPECT_NEAR(s.variation.extra_latency_s, v.extra_latency_s, 1e-12);
 }
 
+GTEST_TEST(PopulationTest, AMissingGameHalfIsReportedNotRun) {
+  const std::vector<PopulationRobot> robots = BuildPopulation(0, sim::DefaultProfileDir());
+  const std::vector<GameHalfResult> g = RunGameHalves("/nonexistent/game_half.yaml", robots, 1);
+  ASSERT_EQ(g.size(), robots.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(g[i].robot, robots[i].name);
+    EXPECT_FALSE(g[i].run);
+    EXPECT_NE(g[i].note.find("/nonexistent/game_half.yaml"), std::string::npos);
+  }
+  const std::string md = FormatGameHalf(g);
+  EXPECT_NE(md.find("| nominal | not run: no scenario /nonexistent/game_half.yaml"),
+            std::string::npos)
+      << md;
+}
+
+GTEST_TEST(PopulationTest, TheKneeTemperatureIsSetAgainstTheNaosLimit) {
+  GameHalfResult hot, cool;
+  hot.robot = "worn";
+  cool.robot = "nominal";
+  hot.run = cool.run = true;
+  hot.knee_final_c[0] = 77.0;
+  hot.knee_final_c[1] = 70.0;
+  cool.knee_final_c[0] = 60.0;
+  cool.knee_final_c[1] = 61.5;
+  EXPECT_DOUBLE_EQ(hot.knee_max_final_c(), 77.0);
+  const std::string md = FormatGameHalf({cool, hot});
+  EXPECT_NE(md.find("| nominal | 60.0 / 61.5 | 14.5 K below |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| worn | 77.0 / 70.0 | **above: stiffness reduced** |"), std::string::npos)
+      << md;
+}
+
 GTEST_TEST(PopulationTest, ThePopulationJsonHasEveryMetricWithItsBadEnd) {
   PopulationResult pop;
   pop.robots = BuildPopulation(0, sim::DefaultProfileDir());

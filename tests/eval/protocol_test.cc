@@ -113,5 +113,40 @@ GTEST_TEST(ProtocolTest, TheResultIsConsistentWithItsRuns) {
   EXPECT_NE(r.params_yaml.find("max_speed_forward"), std::string::npos);
 }
 
+// A selection runs only what it selects, on the robot of the options: every run's scenario
+// carries the robot's variation and its name prefix.
+GTEST_TEST(ProtocolTest, ASelectionRunsOnlyItsMeasurementsOnTheGivenRobot) {
+  ProtocolOptions o = Tiny();
+  o.selection.ramps = {false, false, false, false};
+  o.selection.com = false;
+  o.selection.odometry = false;
+  o.selection.push_axes = {true, false, false};
+  o.selection.push_open_loop = false;
+  o.selection.fixed_forward = true;
+  o.fixed_forward_request = 0.1;
+  o.variation = sim::DrawRandomVariation(3, 1.0);
+  o.run_name_prefix = "random_3__";
+  const EvalResult r = RunProtocol(o);
+  for (const RampResult& ramp : r.ramps) EXPECT_TRUE(ramp.ramp.points().empty());
+  ASSERT_EQ(r.pushes.size(), 1u);  // lateral, closed loop, on the spot
+  EXPECT_EQ(r.pushes[0].axis, PushAxis::kLateral);
+  EXPECT_TRUE(r.pushes[0].closed_loop);
+  EXPECT_EQ(r.courses[0].runs + r.courses[1].runs, 0);
+  for (int loop = 0; loop < 2; ++loop) {
+    EXPECT_EQ(r.fixed_forward[loop].seeds, 1);
+    EXPECT_EQ(r.fixed_forward[loop].closed_loop, loop == 0);
+    EXPECT_EQ(std::isfinite(r.fixed_forward[loop].speed_mean), r.fixed_forward[loop].holds());
+  }
+  EXPECT_EQ(r.runs_total, 2 + static_cast<int>(r.pushes[0].search.trials().size()));
+  EXPECT_EQ(r.runs_by_group.count("fixed_forward"), 1u);
+  // the one video: the lateral push, on the varied robot
+  ASSERT_EQ(r.videos.size(), 1u);
+  EXPECT_EQ(r.videos[0].run.name.rfind("random_3__push_spot_lateral_closed_", 0), 0u);
+  const sim::Scenario s = sim::ParseScenario(r.videos[0].run.yaml, "video.yaml");
+  EXPECT_FALSE(s.variation.IsNominal());
+  EXPECT_DOUBLE_EQ(s.variation.extra_latency_s, o.variation.extra_latency_s);
+  EXPECT_DOUBLE_EQ(s.variation.link_mass_scale[0], o.variation.link_mass_scale[0]);
+}
+
 }  // namespace
 }  // namespace lipmwalk::eval

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,19 @@ RunSpec Walk(const std::string& name, double duration, double vx, std::uint64_t 
               "vx: " +
               YamlNumber(vx) + "}\n";
   return spec;
+}
+
+GTEST_TEST(RunPoolTest, ForEachInParallelCallsEveryIndexOnceAndRethrows) {
+  std::vector<std::atomic<int>> calls(37);
+  ForEachInParallel(37, 4, [&](int i) { ++calls[i]; });
+  for (const std::atomic<int>& c : calls) EXPECT_EQ(c.load(), 1);
+  ForEachInParallel(0, 2, [](int) { FAIL(); });
+  EXPECT_THROW(ForEachInParallel(5, 2,
+                                 [](int i) {
+                                   if (i == 3) throw std::runtime_error("three");
+                                 }),
+               std::runtime_error);
+  EXPECT_THROW(ForEachInParallel(1, 0, [](int) {}), std::invalid_argument);
 }
 
 GTEST_TEST(RunPoolTest, ParallelRunsEqualSerialRunsInTheOrderOfTheSpecs) {
