@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lipmwalk/joints.h"
+
 namespace lipmwalk::eval {
 namespace {
 
@@ -38,8 +40,11 @@ RobotValue NotMeasured() { return RobotValue{}; }
 
 // The motor temperatures of a run (the servo's heat model, sim/runner.h).
 void FillTemperatures(const sim::RunResult& r, GameHalfResult* g) {
-  (void)r;
-  g->note = "this build has no motor heat model";
+  g->hottest_joint = r.hottest_joint;
+  g->max_joint_temperature_c = r.max_joint_temperature_c;
+  g->knee_final_c[0] = r.final_joint_temperature_c[Index(Joint::kLKneePitch)];
+  g->knee_final_c[1] = r.final_joint_temperature_c[Index(Joint::kRKneePitch)];
+  if (r.fell) g->note = "fell: the temperatures at the fall";
 }
 
 double PushValue(const EvalResult& r, PushAxis axis, bool closed, bool half) {
