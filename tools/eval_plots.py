@@ -166,7 +166,7 @@ def population_plot(metrics, path):
         ax.grid(alpha=0.3, axis="x")
     fig.suptitle("Simulated population (%d robots; black nominal, blue profiles, grey random)"
                  % len(kinds), fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
