@@ -17,7 +17,8 @@
 //   noise); gt_q_<Joint> (26, with RHipYawPitch): the true angles at t_k;
 //   temp_<Joint> (25, LoLA order): the motors' winding temperatures at t_k [C]
 //   (Simulator::joint_temperature_c, thermal.h).
-// summary.json: see RunResult; fixed formatting (%.6f), so that the same scenario and seed give a
+// summary.json: see RunResult (and "robot_variation": RobotVariation::name of the simulated
+// robot, "nominal" by default); fixed formatting (%.6f), so that the same scenario and seed give a
 // byte-identical file once the timing fields are left out (RunOptions::write_timing = false,
 // `--no-timing`): wall-clock timings are never reproducible.
 //
