@@ -711,7 +711,9 @@ std::string FormatGameHalf(const std::vector<GameHalfResult>& game_half) {
     }
     const double knee = g.knee_max_final_c();
     std::string verdict = "n/a";
-    if (std::isfinite(knee)) {
+    if (g.fell) {
+      verdict = "— (fell: not a whole half)";
+    } else if (std::isfinite(knee)) {
       verdict = knee >= kMotorLimitStrongC    ? "above " + Num(kMotorLimitStrongC, 0) + " °C"
                 : knee >= kMotorLimitFurtherC ? "above " + Num(kMotorLimitFurtherC, 0) + " °C"
                 : knee >= kMotorLimitReduceC  ? "**above: stiffness reduced**"

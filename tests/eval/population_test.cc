@@ -245,6 +245,12 @@ GTEST_TEST(PopulationTest, TheKneeTemperatureIsSetAgainstTheNaosLimit) {
   EXPECT_NE(md.find("| nominal | 60.0 / 61.5 | 14.5 K below |"), std::string::npos) << md;
   EXPECT_NE(md.find("| worn | 77.0 / 70.0 | **above: stiffness reduced** |"), std::string::npos)
       << md;
+  // a robot that fell did not walk the half: no verdict against the limit
+  hot.fell = true;
+  hot.fall_time_s = 50.0;
+  const std::string fell = FormatGameHalf({hot});
+  EXPECT_NE(fell.find("| worn | 77.0 / 70.0 | — (fell: not a whole half) |"), std::string::npos)
+      << fell;
 }
 
 GTEST_TEST(PopulationTest, ThePopulationJsonHasEveryMetricWithItsBadEnd) {
