@@ -42,6 +42,10 @@ struct ModelOptions {
   /// recommends values above 1 against slip with elliptic cones. 30 and 100 lower the creep by at
   /// most 0.15 deg/s more (measured): what remains is not the cone's softness.
   double impratio = 10.0;
+  /// MuJoCo's sparse constraint Jacobian (jacobian="sparse") instead of its automatic choice
+  /// (dense below 60 dofs): 14 % less CPU time for a walking run with the same results to six
+  /// digits (60 s at 0.20 m/s, measured; doc/simulator.md, "Cost").
+  bool sparse_jacobian = true;
   /// Softness of the joints' friction-loss constraint (MuJoCo solimpfriction dmin = dmax [-],
   /// solreffriction time constant [s]): below the breakaway torque a soft friction constraint
   /// lets a joint creep at about (1 - d) / d * a0 * timeconst * d / 2, a0 the unresisted

@@ -61,7 +61,8 @@ std::array<ServoParams, kNumJoints> ComputeServoParams(const body::RobotData& da
     p.no_load_speed = jd.motor.no_load_speed / k;
     // nominal friction from the nominal motor (the gear does not weaken with the magnet)
     const double friction_scale = variation.joint_friction_scale[v];
-    p.coulomb = options.coulomb_friction_share * tau_nominal * friction_scale;
+    const bool coulomb = GroupOf(joint) == Group::kLeg || !options.coulomb_friction_legs_only;
+    p.coulomb = coulomb ? options.coulomb_friction_share * tau_nominal * friction_scale : 0.0;
     p.viscous =
         options.viscous_friction_share * tau_nominal / jd.motor.no_load_speed * friction_scale;
     p.armature = JointArmature(jd) * variation.armature_scale[v];

@@ -55,6 +55,11 @@ struct ServoOptions {
   /// the motor's no-load friction (its no-load current) reflected through the gear plus the
   /// gear's load-independent losses. 1.5 %: 0.089 N m at the knee, 0.14 N m at the hip roll.
   double coulomb_friction_share = 0.015;
+  /// Coulomb gear friction on the leg joints only; the arms and head keep their viscous friction.
+  /// MuJoCo's friction loss adds a constraint row per joint: the 13 arm and head rows cost a
+  /// quarter of a walking run's CPU time (60 s at 0.20 m/s: 2.84 -> 2.14 s) and change the forward
+  /// speed by 0.14 % and the CoM y-error by 0.05 mm (measured; doc/simulator.md, "Cost").
+  bool coulomb_friction_legs_only = true;
   /// Viscous gear friction at the joint as a share of the back-EMF slope tau_stall / w0 [-]
   /// (*estimated*, 0.5-10 %): the motor's speed-proportional losses and the grease's drag.
   /// 2 %: 0.017 N m s/rad at the knee.
