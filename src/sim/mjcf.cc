@@ -103,8 +103,7 @@ class Writer {
     Line("<option timestep=\"" + Num(o_.timestep) + "\" integrator=\"Euler\"" +
          (o_.gravity ? "" : " gravity=\"0 0 0\"") +
          (o_.elliptic_cone ? " cone=\"elliptic\" impratio=\"" + Num(o_.impratio) + "\"" : "") +
-         (o_.sparse_jacobian ? " jacobian=\"sparse\"" : "") +
-         "/>");
+         (o_.sparse_jacobian ? " jacobian=\"sparse\"" : "") + "/>");
     Line("<size nconmax=\"" + std::to_string(o_.nconmax) + "\" njmax=\"" +
          std::to_string(o_.njmax) + "\"/>");
     Line("<visual>");

@@ -40,10 +40,10 @@ GTEST_TEST(ServoTest, ParamsFollowTheMotorData) {
     EXPECT_DOUBLE_EQ(p.tau_stall, model.gear_efficiency * jd.motor.stall_torque);
     EXPECT_DOUBLE_EQ(p.no_load_speed, jd.motor.no_load_speed);
     EXPECT_DOUBLE_EQ(p.armature, JointArmature(jd));
-    const bool leg = std::find(kLeftLegJoints.begin(), kLeftLegJoints.end(), Joint(j)) !=
-                         kLeftLegJoints.end() ||
-                     std::find(kRightLegJoints.begin(), kRightLegJoints.end(), Joint(j)) !=
-                         kRightLegJoints.end();
+    const bool leg =
+        std::find(kLeftLegJoints.begin(), kLeftLegJoints.end(), Joint(j)) != kLeftLegJoints.end() ||
+        std::find(kRightLegJoints.begin(), kRightLegJoints.end(), Joint(j)) !=
+            kRightLegJoints.end();
     // Coulomb friction on the legs only (ServoOptions::coulomb_friction_legs_only)
     EXPECT_DOUBLE_EQ(p.coulomb, leg ? servo.coulomb_friction_share * p.tau_stall : 0.0)
         << JointName(Joint(j));
