@@ -64,7 +64,7 @@ planner:                         # walk request -> steps
   stop_step_max_x: 0.04          # [m] the walk may end directly after a step shorter than this
 
 observer:                        # paper section 3: CoM observer and pendulum correction
-  enabled: true                  # false = open loop: the model alone (no correction, no gyro feedback); the measurement is only logged
+  enabled: true                  # false = open loop: the model alone (no correction, no gyro feedback); the measurement is only logged (observer.gyro_odometry stays on)
   delay: 0.060                   # [s] sensor delay: the measurement belongs to the command this old
   process_std_position: 0.0001   # [m] process noise of the CoM position per cycle (small = trust the model)
   process_std_velocity: 0.003    # [m/s] process noise of the CoM velocity per cycle
@@ -79,6 +79,7 @@ observer:                        # paper section 3: CoM observer and pendulum co
   gyro_ankle_pitch_gain: 0.0     # [rad s/rad] beyond the paper: torso pitch rate fed into the ankle pitch
   gyro_ankle_roll_gain: 0.0      # [rad s/rad] torso roll rate fed into the ankle roll
   measured_odometry: true        # beyond the paper: odometry takes the step between the soles measured at each support change (false = the commanded steps)
+  gyro_odometry: true            # beyond the paper: each step's rotation is the gyro's about the vertical (bias estimated standing; also in open loop; false = the commanded rotation)
 
 stiffness:                       # the Nao's joint stiffness scale, 0..1
   legs: 0.9

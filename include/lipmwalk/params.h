@@ -141,6 +141,13 @@ struct ObserverParams {
   /// that it follows what the legs did (servo lag lengthens the steps); the commanded step stays
   /// where the measurement is invalid or implausible (observer.enabled = false: commanded only).
   bool measured_odometry = true;
+  /// Beyond the paper: each step's rotation in the odometry (and the target mode's frame) is the
+  /// gyro's rotation about the world's vertical over the step (the gyro rotated by the estimated
+  /// torso tilt, its bias estimated while standing) instead of the commanded one: a loaded sole
+  /// turns on the floor, which the joint angles do not see. A step with an invalid IMU frame or a
+  /// rotation 0.2 rad off the commanded one keeps the commanded rotation. Independent of
+  /// observer.enabled: it moves no joint, only the odometry (and so the target mode's walk).
+  bool gyro_odometry = true;
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -254,6 +261,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("observer.gyro_ankle_roll_gain", ob.gyro_ankle_roll_gain, ParamRange{-1.0, 1.0},
         "rad s/rad");
   visit("observer.measured_odometry", ob.measured_odometry, ParamRange{0, 1}, "-");
+  visit("observer.gyro_odometry", ob.gyro_odometry, ParamRange{0, 1}, "-");
 
   auto& sf = p.stiffness;
   visit("stiffness.legs", sf.legs, ParamRange{0.0, 1.0}, "-");

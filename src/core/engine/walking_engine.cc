@@ -15,6 +15,7 @@
 #include "core/engine/sense.h"
 #include "core/engine/swing_trajectory.h"
 #include "core/observer/com_kalman.h"
+#include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
@@ -34,6 +35,12 @@ constexpr double kMaxRefitTimeJump = 0.1;
 // Beyond this share of its horizontal motion the commanded swing foot is not redirected any more
 // (the correction waits for the next phase) [-].
 constexpr double kMaxRetargetProgress = 0.9;
+// The gyro's bias about the vertical is the mean of at most this long a stand [s]
+// (observer.gyro_odometry).
+constexpr double kGyroBiasTimeConstant = 5.0;
+// A step's gyro rotation further than this from the commanded one is implausible [rad] (as the
+// measured step's, gait_geometry.h CalcOdometryStep).
+constexpr double kMaxGyroYawDeviation = 0.2;
 
 std::array<double, 2> ToArray(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
@@ -64,6 +71,7 @@ struct WalkingEngine::Impl {
     planner = planner::PlannerState{};
     filter = {observer::MakeAxisFilter(0.001, 0.01), observer::MakeAxisFilter(0.001, 0.01)};
     orientation = observer::OrientationState{};
+    gyro_yaw = observer::GyroYawState{};
     fault_count = 0;
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
@@ -83,12 +91,20 @@ struct WalkingEngine::Impl {
 
   // The step a phase handed over with: the commanded one, or the measured one
   // (observer.measured_odometry).
-  Pose2 ExecutedStep(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) const {
+  // Its rotation: the gyro's over the step (observer.gyro_odometry, also in open loop: it moves
+  // nothing but the odometry and the target mode's frame), else the commanded one.
+  Pose2 ExecutedStep(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) {
     const Pose2& commanded = slot.feet.next_step;
-    if (!params.observer.enabled || !params.observer.measured_odometry || !measurement_ok) {
-      return commanded;
+    Pose2 step = commanded;
+    if (params.observer.enabled && params.observer.measured_odometry && measurement_ok) {
+      step = engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
     }
-    return engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
+    if (params.observer.gyro_odometry) {
+      step.theta = observer::TakeStepYaw(commanded.theta, kMaxGyroYawDeviation, &gyro_yaw);
+    } else {
+      observer::StartGyroStep(&gyro_yaw);
+    }
+    return step;
   }
 
   // The window over which a swing foot turns by `rotation` in a phase of `duration`.
@@ -276,6 +292,9 @@ struct WalkingEngine::Impl {
       roll = orientation.roll;
       pitch = orientation.pitch;
     }
+    // the gyro's rotation about the vertical (its bias estimated while standing)
+    observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
+                            walk_state == WalkState::kStanding, kGyroBiasTimeConstant, &gyro_yaw);
     const engine::MeasuredCom measured = engine::MeasureCom(model, sensors.q, roll, pitch);
     debug.feet_measured = measured.X_LR;
     const bool measurement_ok = !(sensors.faults & (kFaultJointPosition | kFaultImu));
@@ -297,6 +316,7 @@ struct WalkingEngine::Impl {
         planner = planner::PlannerState{};
         if (engine::StartWalk(params, first_swing, stand_com, NominalDuration(), &queue)) {
           walk_state = WalkState::kStarting;
+          observer::StartGyroStep(&gyro_yaw);
           ++phase_id;
         }
       }
@@ -529,6 +549,7 @@ struct WalkingEngine::Impl {
   planner::PlannerState planner;
   std::array<observer::AxisFilter, 2> filter;
   observer::OrientationState orientation;
+  observer::GyroYawState gyro_yaw;
   JointArray initial_q{};
   JointArray last_q{};
   double blend = 0.0;
