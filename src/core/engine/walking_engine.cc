@@ -91,8 +91,12 @@ struct WalkingEngine::Impl {
 
   // The step a phase handed over with: the commanded one, or the measured one
   // (observer.measured_odometry).
-  // Its rotation: the gyro's over the step (observer.gyro_odometry, also in open loop: it moves
-  // nothing but the odometry and the target mode's frame), else the commanded one.
+  // Its rotation (observer.gyro_odometry, also in open loop: it moves nothing but the odometry
+  // and the target mode's frame): the commanded one corrected by what the gyro saw the torso turn
+  // over the phase beyond the commanded turn of the torso. The torso sits at the mean yaw of the
+  // feet (the coupled HipYawPitch), so it turns by half the swing foot's turn; the walking
+  // frame's own rotation is not a measure per phase (turning on the spot, one step opens the feet
+  // by the whole rotation, the next closes them without rotation).
   Pose2 ExecutedStep(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) {
     const Pose2& commanded = slot.feet.next_step;
     Pose2 step = commanded;
@@ -100,7 +104,9 @@ struct WalkingEngine::Impl {
       step = engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
     }
     if (params.observer.gyro_odometry) {
-      step.theta = observer::TakeStepYaw(commanded.theta, kMaxGyroYawDeviation, &gyro_yaw);
+      const double torso_turn = 0.5 * WrapAngle(commanded.theta + slot.feet.step.theta);
+      step.theta = WrapAngle(commanded.theta - torso_turn +
+                             observer::TakeStepYaw(torso_turn, kMaxGyroYawDeviation, &gyro_yaw));
     } else {
       observer::StartGyroStep(&gyro_yaw);
     }

@@ -4,9 +4,10 @@
 // angles do not see it: the feet's relative yaw from the joints stays what was commanded. Only the
 // IMU sees the robot turn. The gyro's rate of the torso T is rotated into the gravity-aligned
 // world W by the estimated torso tilt and its vertical component integrated over each step (a
-// support change to the next); that angle replaces the commanded step rotation. Integrating the
-// rate about the torso's own z axis instead misses the share of a turn that a tilted torso sees on
-// its x and y axes.
+// support change to the next); the step's rotation in the odometry is the commanded one plus the
+// difference between that angle and the torso's commanded turn over the phase (the engine,
+// walking_engine.cc ExecutedStep). Integrating the rate about the torso's own z axis instead misses
+// the share of a turn that a tilted torso sees on its x and y axes.
 //
 // The gyro's bias about the vertical is estimated while the robot stands (a running mean over at
 // most `bias_time_constant`); a step during which an IMU frame was invalid gives no measurement
@@ -44,8 +45,9 @@ void UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double p
 void StartGyroStep(GyroYawState* state);
 
 /// The step's rotation: the gyro's when every frame of the step was valid and it is within
-/// `max_deviation` of the commanded rotation, else the commanded one. Starts the next step.
-/// @param commanded [rad]; max_deviation [rad]
+/// `max_deviation` of the expected (commanded) rotation, else the expected one. Starts the next
+/// step.
+/// @param commanded the expected rotation [rad]; max_deviation [rad]
 /// @param used_gyro set to whether the gyro's rotation was taken (may be null)
 /// @retval [rad]
 double TakeStepYaw(double commanded, double max_deviation, GyroYawState* state,
