@@ -13,7 +13,14 @@
 //     its centre of pressure, distributed to the four published FSR positions with bilinear weights
 //     (DistributeFootForce), in kg (N / 9.81) as LoLA reports, each limited to the FSR range
 //     (NaoData().fsr_max_force).
-// Timing: angles, gyro and torso orientation are exact at the measurement instant; the
+// Gyro filter: the simulator reports the gyro's mean over the cycle's physics steps (Simulator;
+// the first frame after a reset: the instant's rate), a model of a MEMS gyro's low-pass ahead of
+// its decimation (*estimated*: the Nao V6 IMU's filter is not published; a box over the 12 ms
+// cycle is the simplest anti-aliasing filter). Point samples at the 83 Hz cycle alias the gait's
+// torso rotation: their sum is 93.8 % of the true yaw turning on the spot at 1 rad/s, and drifts
+// -0.0065 rad/s against a true -0.0026 rad/s walking straight (doc/engine.md).
+// Timing: angles, gyro (before its filter) and torso orientation are exact at the measurement
+// instant; the
 // accelerometer and the contact forces come from the physics step just before it (they need the
 // step's accelerations), i.e. they are one physics step (2 ms) older.
 #pragma once

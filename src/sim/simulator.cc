@@ -140,6 +140,7 @@ void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffne
   const Command cycle_command = actuator_line_.Push(Command{target, stiffness});
   current_sq_sum_.fill(0.0);
   current_abs_sum_.fill(0.0);
+  gyro_cycle_mean_.fill(0.0);
   for (int i = 0; i < steps_per_cycle_; ++i) {
     // variation.extra_latency_s: the command reaches the servos this many physics steps later
     const Command next = extra_line_.Push(cycle_command);
@@ -161,6 +162,9 @@ void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffne
     }
     if (has_backlash_) DecideGears();
     mj_step1(m_.get(), d_.get());
+    for (int k = 0; k < 3; ++k) {
+      gyro_cycle_mean_[k] += d_->sensordata[ix_.gyrometer_adr + k] / steps_per_cycle_;
+    }
     ++physics_steps_;
   }
   // motor heat over the cycle; the board derates the next cycle's current limit
@@ -251,6 +255,9 @@ SensorFrame Simulator::Measure() {
   const std::array<double, 2> hands = {applied_.target[Index(Joint::kLHand)],
                                        applied_.target[Index(Joint::kRHand)]};
   SensorFrame truth = ReadTrueSensors(data_, d_.get(), ix_, hands, accelerometer_, feet_);
+  // the gyro integrates over the cycle (sensors.h): point samples at the cycle rate alias the
+  // gait's fast torso rotation (turning on the spot they sum to 94 % of the true yaw)
+  if (physics_steps_ > 0) truth.gyroscope = gyro_cycle_mean_;
   // the robot's own imperfect sensors: encoder calibration offsets and the IMU's mounting tilt
   AddEncoderOffsets(options_.variation.joint_offset_rad, &truth);
   TiltImu(options_.variation.imu_angle_bias_rad, &truth);

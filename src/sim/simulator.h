@@ -186,6 +186,8 @@ class Simulator {
   GroundTruth truth_;
   std::array<FootContact, 2> feet_{};
   std::array<double, 3> accelerometer_{};
+  /// the gyro's mean over the last cycle's physics steps (what the frame reports, sensors.h)
+  std::array<double, 3> gyro_cycle_mean_{};
   std::vector<Push> pushes_;
   long physics_steps_ = 0;
 };
