@@ -171,7 +171,8 @@ GTEST_TEST(WalkingEngineTest, NoHeapAllocationPerCycle) {
       }
       last_support = out.support_leg;
       if (out.debug.com_estimated != out.debug.com_expected) ++corrections;
-      max_turn = std::max(max_turn, std::abs(out.odometry.theta));
+      // the steps' commanded turn (the echo's gyro stays 0, so the gyro odometry sees no turn)
+      max_turn = std::max(max_turn, std::abs(out.debug.next_step.theta));
     }
   }
   EXPECT_EQ(allocations, 0);
@@ -185,7 +186,7 @@ GTEST_TEST(WalkingEngineTest, NoHeapAllocationPerCycle) {
   for (int s = 0; s < 4; ++s) EXPECT_GT(walk_states[s], 0) << "walk state " << s;
   EXPECT_GT(support_changes, 30);
   EXPECT_GT(corrections, 300);
-  EXPECT_GT(max_turn, 0.3);
+  EXPECT_GT(max_turn, 0.1);  // 0.6 rad/s: ~0.15 rad per turning step; the list: 0.2
   EXPECT_EQ(loop.out().state, WalkState::kStanding);
 }
 
@@ -449,6 +450,7 @@ constexpr double kResidual = 1e-6;
 GTEST_TEST(WalkingEngineTest, OdometryOfAStepListIsTheCompositionOfItsSteps) {
   Params params;
   params.observer.measured_odometry = false;  // the commanded steps (measured ones: below)
+  params.observer.gyro_odometry = false;      // the echo's gyro stays 0 (gyro_odometry_test, sim)
   EchoLoop loop(params);
   for (int k = 0; k < 100; ++k) loop.Step(Stand());
   // the left foot swings first (no sideways motion in step 0), so left-moving steps are even
@@ -495,6 +497,7 @@ GTEST_TEST(WalkingEngineTest, MeasuredOdometryFollowsTheSolesWhereTheyWereMeasur
   Params params;
   params.observer.delay = params.cycle_time;
   ASSERT_TRUE(params.observer.measured_odometry);
+  params.observer.gyro_odometry = false;  // the echo's gyro stays 0 (gyro_odometry_test, sim)
   const Pose2 requested = ComposeAll(list);
   {
     EchoLoop loop(params);
@@ -526,6 +529,7 @@ GTEST_TEST(WalkingEngineTest, MeasuredOdometryFollowsTheSolesWhereTheyWereMeasur
 GTEST_TEST(WalkingEngineTest, OdometryFollowsTheExecutedStepsWhereTheListIsAdapted) {
   Params params;
   params.observer.measured_odometry = false;
+  params.observer.gyro_odometry = false;  // the echo's gyro stays 0 (gyro_odometry_test, sim)
   EchoLoop loop(params);
   for (int k = 0; k < 100; ++k) loop.Step(Stand());
   const std::vector<Pose2> list = {{0.03, 0.0, 0.0},    {0.04, 0.02, 0.15}, {0.04, 0.0, 0.0},
@@ -559,6 +563,7 @@ GTEST_TEST(WalkingEngineTest, OdometryFollowsTheExecutedStepsWhereTheListIsAdapt
 // planner's tolerances (planner.target_tolerance_xy, _theta) and stands.
 GTEST_TEST(WalkingEngineTest, TargetModeReachesTheTargetAndStands) {
   Params params;
+  params.observer.gyro_odometry = false;  // the echo's gyro stays 0: it would never see the turn
   params.observer.delay =
       params.cycle_time;  // the echo's lag: the measured steps are the real ones
   EchoLoop loop(params);
