@@ -58,7 +58,7 @@ struct ServoOptions {
   /// Coulomb gear friction on the leg joints only; the arms and head keep their viscous friction.
   /// MuJoCo's friction loss adds a constraint row per joint: the 13 arm and head rows cost a
   /// quarter of a walking run's CPU time (60 s at 0.20 m/s: 2.84 -> 2.14 s) and change the forward
-  /// speed by 0.14 % and the CoM y-error by 0.05 mm (measured; doc/simulator.md, "Cost").
+  /// speed by 0.14 % and the CoM y-error by 0.03 mm (measured; doc/simulator.md, "Cost").
   bool coulomb_friction_legs_only = true;
   /// Viscous gear friction at the joint as a share of the back-EMF slope tau_stall / w0 [-]
   /// (*estimated*, 0.5-10 %): the motor's speed-proportional losses and the grease's drag.
