@@ -43,7 +43,8 @@ struct ModelOptions {
   /// most 0.15 deg/s more (measured): what remains is not the cone's softness.
   double impratio = 10.0;
   /// MuJoCo's sparse constraint Jacobian (jacobian="sparse") instead of its automatic choice
-  /// (dense below 60 dofs): 14 % less CPU time for a walking run with the same results to six
+  /// (dense below 60 dofs): 7 % (14 % with every joint's friction loss) less CPU time for a
+  /// walking run, with the same results to six
   /// digits (60 s at 0.20 m/s, measured; doc/simulator.md, "Cost").
   bool sparse_jacobian = true;
   /// Softness of the joints' friction-loss constraint (MuJoCo solimpfriction dmin = dmax [-],
