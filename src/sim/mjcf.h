@@ -44,8 +44,8 @@ struct ModelOptions {
   double impratio = 10.0;
   /// MuJoCo's sparse constraint Jacobian (jacobian="sparse") instead of its automatic choice
   /// (dense below 60 dofs): 7 % (14 % with every joint's friction loss) less CPU time for a
-  /// walking run, with the same results to six
-  /// digits (60 s at 0.20 m/s, measured; doc/simulator.md, "Cost").
+  /// walking run, with the same results to six digits (60 s at 0.20 m/s, measured;
+  /// doc/simulator.md, "Cost").
   bool sparse_jacobian = true;
   /// Softness of the joints' friction-loss constraint (MuJoCo solimpfriction dmin = dmax [-],
   /// solreffriction time constant [s]): below the breakaway torque a soft friction constraint
