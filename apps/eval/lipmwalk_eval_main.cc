@@ -296,20 +296,11 @@ int main(int argc, char** argv) {
     }
     // plots: the script reads metrics.json and series/
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatMetricsJson(result, ctx));
-    const std::string plot_cmd = "/usr/bin/python3 " +
-                                 ShellQuote(SourceDir() + "/tools/eval_plots.py") + " " +
-                                 ShellQuote(out_dir);
-    if (std::system(plot_cmd.c_str()) != 0) {
-      std::fprintf(stderr, "lipmwalk-eval: the plots failed: %s\n", plot_cmd.c_str());
+    if (RunPlots(out_dir,
+                 {"fig9_com_y_on_the_spot.png", "fig10_com_y_push.png", "speed_per_direction.png",
+                  "odometry_paths.png"},
+                 &ctx) != 0) {
       return 1;
-    }
-    for (const char* png : {"fig9_com_y_on_the_spot.png", "fig10_com_y_push.png",
-                            "speed_per_direction.png", "odometry_paths.png"}) {
-      if (!fs::exists(dir / png)) {
-        std::fprintf(stderr, "lipmwalk-eval: the plots did not write %s\n", png);
-        return 1;
-      }
-      ctx.plots.push_back(png);
     }
     ctx.total_wall_s = std::chrono::duration<double>(Clock::now() - start).count();
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatMetricsJson(result, ctx));

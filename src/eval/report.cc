@@ -165,13 +165,18 @@ double OdometryDeg(const EvalResult& r) {
                                : kNaN;
 }
 
-// Text of a number with `digits` decimals; "n/a" for NaN.
-std::string Num(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits,
-                std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
-  return buf;
+std::string Num(double v, int digits) { return FormatFixed(v, digits); }
+
+// metrics.json's last keys, alike for every mode: the plot files, the machine, the commit, the
+// command.
+void SetRunContext(Json* j, const ReportContext& ctx) {
+  Json plots = Json::Array();
+  for (const std::string& p : ctx.plots) plots.Push(Json::String(p));
+  j->Set("plot_files", plots);
+  j->Set("machine",
+         Json::Object().Set("nproc", Json::Int(ctx.nproc)).Set("cpu", Json::String(ctx.cpu_model)));
+  j->Set("git_commit", Json::String(ctx.git_commit));
+  j->Set("command", Json::String(ctx.command));
 }
 
 bool IsTurn(Direction d) { return d == Direction::kTurning; }
@@ -408,15 +413,10 @@ std::string FormatMetricsJson(const EvalResult& r, const ReportContext& ctx) {
   j.Set("plots", Json::Object()
                      .Set("fig10_impulse_Ns", Json::Number(r.plots.fig10_impulse_Ns))
                      .Set("fig10_push_t_s", Json::Number(r.plots.fig10_push_t)));
-  Json plots = Json::Array(), videos = Json::Array();
-  for (const std::string& p : ctx.plots) plots.Push(Json::String(p));
+  Json videos = Json::Array();
   for (const std::string& v : ctx.videos) videos.Push(Json::String(v));
-  j.Set("plot_files", plots);
   j.Set("video_files", videos);
-  j.Set("machine",
-        Json::Object().Set("nproc", Json::Int(ctx.nproc)).Set("cpu", Json::String(ctx.cpu_model)));
-  j.Set("git_commit", Json::String(ctx.git_commit));
-  j.Set("command", Json::String(ctx.command));
+  SetRunContext(&j, ctx);
   return j.Dump();
 }
 
@@ -829,13 +829,7 @@ std::string FormatPopulationMetricsJson(const PopulationResult& pop, const Repor
   j.Set("workers", Json::Int(o.workers));
   j.Set("protocol_wall_time_s", Json::Number(pop.wall_time_s));
   j.Set("total_wall_time_s", Json::Number(ctx.total_wall_s));
-  Json plots = Json::Array();
-  for (const std::string& p : ctx.plots) plots.Push(Json::String(p));
-  j.Set("plot_files", plots);
-  j.Set("machine",
-        Json::Object().Set("nproc", Json::Int(ctx.nproc)).Set("cpu", Json::String(ctx.cpu_model)));
-  j.Set("git_commit", Json::String(ctx.git_commit));
-  j.Set("command", Json::String(ctx.command));
+  SetRunContext(&j, ctx);
   return j.Dump();
 }
 
@@ -1065,6 +1059,14 @@ std::string GitCommit(const std::string& source_dir) {
   const std::string dirty =
       run("git -C " + q + " status --porcelain --untracked-files=no 2>/dev/null");
   return head + (dirty.empty() ? "" : " (uncommitted changes)");
+}
+
+std::string FormatFixed(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits,
+                std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
+  return buf;
 }
 
 }  // namespace lipmwalk::eval

@@ -52,6 +52,9 @@ bool ClearlyLarger(double closed_Ns, double open_Ns, double resolution_Ns);
 /// could not be measured is null.
 std::string FormatMetricsJson(const EvalResult& result, const ReportContext& context);
 
+/// Text of a number with `digits` decimals, "n/a" for NaN or infinity, never "-0.00".
+std::string FormatFixed(double v, int digits);
+
 /// report.md.
 std::string FormatReport(const EvalResult& result, const ReportContext& context);
 

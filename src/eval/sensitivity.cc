@@ -6,6 +6,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "eval/report.h"
 #include "eval/run_pool.h"
 #include "lipmwalk/joints.h"
 
@@ -29,13 +30,7 @@ std::string Text(const char* format, double v) {
   return buf;
 }
 
-std::string Num(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits,
-                std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
-  return buf;
-}
+std::string Num(double v, int digits) { return FormatFixed(v, digits); }
 
 std::string Signed(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";
