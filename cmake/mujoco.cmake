@@ -1,5 +1,5 @@
 # MuJoCo 2.2.2 from Debian (libmujoco-dev). Its CMake config needs libqhull-dev and libgl-dev
-# (shared/reference/mujoco_probe.md, gotchas 1-2); scripts/install-deps installs both. Should the
+# (Debian's mujocoConfig.cmake needs them; the package does not depend on them); scripts/install-deps installs both. Should the
 # config still be unusable, fall back to the plain header and library.
 find_package(mujoco 2.2.2 QUIET CONFIG)
 if(TARGET mujoco::mujoco)

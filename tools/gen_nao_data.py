@@ -3,7 +3,7 @@
 
 Usage: tools/gen_nao_data.py [--check] [OUTPUT]
 
-The JSON (a copy of shared/nao/nao_model.json) is the single source of the Nao's body data; the C++
+The JSON (data/nao/nao_model.json, with a source for every value) is the single source of the Nao's body data; the C++
 table written here is what the engine, the simulator's MJCF generator and the tests read. With
 --check the script compares instead of writing and exits 1 if the file is out of date.
 """

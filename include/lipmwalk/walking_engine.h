@@ -38,7 +38,7 @@ class WalkingEngine {
   WalkingEngine(WalkingEngine&&) noexcept;
   WalkingEngine& operator=(WalkingEngine&&) noexcept;
 
-  /// One control cycle: sense, observe, correct, plan, control, act (DESIGN.md). The first call
+  /// One control cycle: sense, observe, correct, plan, control, act (doc/engine.md, "One cycle"). The first call
   /// blends from the measured posture into the stand over one second.
   MotionOutput Update(const SensorFrame& frame, const WalkRequest& request) noexcept;
 

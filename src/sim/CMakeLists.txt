@@ -1,6 +1,6 @@
 # lipmwalk_sim: the MuJoCo 2.2.2 harness around the engine (model generation, servo and sensor
 # models, latency, scenarios, the runner and offscreen video). Depends on lipmwalk, MuJoCo,
-# yaml-cpp and EGL (headless rendering, shared/reference/mujoco_probe.md section 4).
+# yaml-cpp and EGL (headless rendering through EGL surfaceless with Mesa, no X server).
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 add_library(lipmwalk_sim STATIC

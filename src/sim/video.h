@@ -6,7 +6,7 @@
 // popen into `ffmpeg -f rawvideo ... -vf vflip -c:v libx264 -pix_fmt yuv420p FILE.mp4`.
 // Debian packages: libegl-dev libegl-mesa0 libgl1-mesa-dri (EGL + llvmpipe) and ffmpeg, all in
 // scripts/install-deps. A 640x480 frame costs about 25-30 ms on llvmpipe on an idle 2-core machine
-// (shared/reference/mujoco_probe.md section 4), more with other load: the runner renders only at
+// (measured with MuJoCo 2.2.2 on Debian 12), more with other load: the runner renders only at
 // the video's frame rate.
 #pragma once
 

@@ -8,7 +8,7 @@
 namespace lipmwalk {
 namespace {
 
-// The LoLA order, as in the RoboCupper documentation (shared/reference/peers.md §3.2).
+// The LoLA order, as in the RoboCupper documentation (doc/lola.md).
 GTEST_TEST(JointsTest, LolaOrderMatchesTheProtocol) {
   const char* lola[kNumLolaJoints] = {
       "HeadYaw",        "HeadPitch",     "LShoulderPitch", "LShoulderRoll", "LElbowYaw",

@@ -1,5 +1,5 @@
 // Control and act: from the commanded CoM, the feet and the torso orientation to joint targets
-// (DESIGN.md "One cycle", steps 5-6; paper section 2: the feet are placed by inverse kinematics
+// (doc/engine.md "One cycle", steps 5-6; paper section 2: the feet are placed by inverse kinematics
 // and the body so that the CoM lands where the pendulum wants it).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Sense: the first stage of a cycle (DESIGN.md "One cycle, in order", step 1).
+// Sense: the first stage of a cycle (doc/engine.md "One cycle", step 1).
 //
 // Checks the sensor frame at the engine's boundary, replacing what is invalid by the model, and
 // measures the centre of mass relative to each sole from the measured joint angles and the torso

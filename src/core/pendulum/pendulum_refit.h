@@ -30,7 +30,7 @@ struct PendulumYRefit {
 ///     \sqrt{\left((x_f)_y - r_y'\right)^2 - (\dot x_f)_y^2 / k'^2}, \qquad
 ///     t_i' = \frac{1}{k'} \operatorname{arsinh}\left(\frac{(\dot x_f)_y}{k' (x_0)_y'}\right) @f]
 /// Eq. (19) prints |(x0)_y′|; the sign is the side of the pivot the CoM is on
-/// (shared/paper/NOTES.md item 5).
+/// (doc/paper_notes.md item 5).
 ///
 /// Near the boundary |x − r| = |ẋ| / k the fit is ill-conditioned: (x0)_y′ -> 0 and |t_i′| -> ∞
 /// (a pendulum that turned long ago, close to its pivot); the caller judges whether t_i′ is

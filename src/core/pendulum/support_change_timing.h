@@ -84,7 +84,7 @@ struct SupportChangeTiming {
 /// @f[ \bar t_b = \frac{1}{\bar k} \operatorname{arsinh}\left(
 ///     \frac{(x_0)_y\, k \sinh(k t_e)}{(\bar x_0)_y\, \bar k}\right) @f]
 ///
-/// Both k in the denominator are the next pendulum's k̄ (shared/paper/NOTES.md item 1; the text of
+/// Both k in the denominator are the next pendulum's k̄ (doc/paper_notes.md item 1; the text of
 /// Algorithm 1 prints k).
 ///
 /// @param k        current k_y [1/s], > 0
@@ -128,7 +128,7 @@ double GuessSupportChangeTime(const SupportChangeTimingInput& input) noexcept;
 /// \brief Algorithm 1: the support change t_e and the next phase's begin t̄_b satisfying eqs. (4)
 /// and (5).
 ///
-/// As printed, with the slips of shared/paper/NOTES.md items 1-2 corrected:
+/// As printed, with the slips of doc/paper_notes.md items 1-2 corrected:
 ///   1: t_e ← guess
 ///   3: t̄_b ← (1/k̄) arsinh((x0)_y k sinh(k t_e) / ((x̄0)_y k̄))          (eq. (6))
 ///   4: y ← (x0)_y cosh(k t_e) − (x̄0)_y cosh(k̄ t̄_b)                     (eq. (3))

@@ -6,7 +6,7 @@
 // foot, which becomes the next support foot: the swing sole lands at (0, ±foot_y) in Q̄. Forward
 // motion happens every phase; sideways motion and turning are taken only by the *outer* foot
 // (the left foot when moving or turning left), so the inner foot never has to cross the CoM's
-// path (that case has no solution for the support-change timing, shared/paper/NOTES.md). Speeds
+// path (that case has no solution for the support-change timing, doc/paper_notes.md). Speeds
 // are real units: forward speed = s̄_x / T per phase of duration T; sideways speed =
 // s̄_y / (2 T) and turn rate = s̄_θ / (2 T), as only every other phase moves sideways or turns.
 #pragma once

@@ -17,7 +17,7 @@ namespace {
 using testing::SolveTimingClosedForm;
 
 const double kGravity = lipmwalk::PendulumParams{}.gravity;  // the configured g
-// The values checked in shared/paper/NOTES.md: CoM height 262 mm, pivots at ±50 mm, (x0)_y = ∓39.5
+// The values checked in doc/paper_notes.md: CoM height 262 mm, pivots at ±50 mm, (x0)_y = ∓39.5
 // mm (these are test inputs, not engine parameters).
 const double kPaperK = CalcPendulumConstant(kGravity, 0.262);
 constexpr double kPivot = 0.05;
