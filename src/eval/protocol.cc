@@ -107,7 +107,8 @@ class RampExperiment : public Experiment {
       : result_(result), seeds_(o.seeds) {
     result_->limit_configured = limits.configured[static_cast<int>(result->direction)];
     result_->limit_used = RampLimit(limits, result->direction);
-    params_ = ParamsYaml(params, LimitKey(result->direction), result_->limit_used);
+    params_ = ParamsYaml(RampParams(params, result->direction), LimitKey(result->direction),
+                         result_->limit_used);
   }
   bool done() const override { return result_->ramp.done(); }
   std::vector<RunSpec> Next() override {

@@ -510,8 +510,9 @@ std::string FormatReport(const EvalResult& r, const ReportContext& ctx) {
     md << "Step " << Num(ramp.ramp.step() * k, digits) << " " << u << ", cap "
        << Num(ramp.ramp.cap() * k, digits) << " " << u << "; `" << LimitKey(d) << "` configured "
        << Num(ramp.limit_configured * k, digits) << " " << u << ", ramp ran with "
-       << Num(ramp.limit_used * k, digits) << " " << u << ". Maximum that holds: **"
-       << Num(ramp.ramp.MaxMeasured() * k, digits) << " " << u << "**"
+       << Num(ramp.limit_used * k, digits) << " " << u << " and `" << StepLimitKey(d)
+       << "` at twice its value. Maximum that holds: **" << Num(ramp.ramp.MaxMeasured() * k, digits)
+       << " " << u << "**"
        << (ramp.ramp.StoppedAtCap() ? " (the ramp reached its cap without a fall)" : "") << ".\n\n";
     md << "| request [" << u << "] | after the engine's clip | measured mean | min .. max | "
        << "falls / seeds | CoM y-error [mm] | holds |\n|---|---|---|---|---|---|---|\n";

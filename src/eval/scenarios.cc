@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "config/params_yaml.h"
@@ -90,6 +91,36 @@ const char* LimitKey(Direction direction) {
       return "planner.max_turn_rate";
   }
   return "?";
+}
+
+const char* StepLimitKey(Direction direction) {
+  switch (direction) {
+    case Direction::kForward:
+      return "planner.max_step_forward";
+    case Direction::kBackward:
+      return "planner.max_step_backward";
+    case Direction::kSideways:
+      return "planner.max_step_sideways";
+    case Direction::kTurning:
+      return "planner.max_step_turn";
+  }
+  return "?";
+}
+
+Params RampParams(const Params& params, Direction direction) {
+  Params raised = params;
+  bool found = false;
+  VisitParams(raised, [&](const char* key, auto& value, ParamRange range, const char*) {
+    if (std::string(key) != StepLimitKey(direction)) return;
+    using T = std::decay_t<decltype(value)>;
+    value = static_cast<T>(std::min(2.0 * static_cast<double>(value), range.max));
+    found = true;
+  });
+  if (!found) {
+    throw std::runtime_error(std::string("lipmwalk-eval: the engine has no parameter ") +
+                             StepLimitKey(direction));
+  }
+  return raised;
 }
 
 SpeedLimits ReadSpeedLimits(const Params& params) {

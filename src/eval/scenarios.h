@@ -65,6 +65,15 @@ SpeedLimits ReadSpeedLimits(const Params& params);
 /// so that the ramp measures what the walk holds rather than the configured clip.
 double RampLimit(const SpeedLimits& limits, Direction direction);
 
+/// The step-size limit that caps a direction's speed (e.g. "planner.max_step_forward").
+const char* StepLimitKey(Direction direction);
+
+/// The parameters a ramp runs with: `params` with the direction's step-size limit
+/// (StepLimitKey) at twice its value, at most the parameter's range maximum. Raising the speed
+/// limit alone (RampLimit) leaves the speed capped by the step size times the step rate: a
+/// maximum must be where the walk stops holding, not the value of a cap.
+Params RampParams(const Params& params, Direction direction);
+
 /// The speed request of a direction at magnitude v [m/s] or [rad/s]: forward (+x), backward
 /// (-x), sideways (+y), turning (+theta).
 Pose2 DirectionSpeed(Direction direction, double v);

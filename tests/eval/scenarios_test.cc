@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -65,6 +66,36 @@ GTEST_TEST(ScenariosTest, TheRampLimitIsTwiceTheConfiguredOneWithinItsRange) {
   clipped.configured[0] = 0.5;
   clipped.range_max[0] = 0.6;
   EXPECT_DOUBLE_EQ(RampLimit(clipped, Direction::kForward), 0.6);
+}
+
+// A ramp raises the step size of its direction too: with the speed limit raised alone, the step
+// size times the step rate caps the speed and the "maximum" is that cap (0.399 m/s forward with
+// max_step_forward 0.08 m, the ramp reaching its 0.60 m/s request cap without a fall).
+GTEST_TEST(ScenariosTest, TheRampRaisesTheStepLimitOfItsDirectionOnly) {
+  const Params params = DefaultParams();
+  const std::array<double PlannerParams::*, kNumDirections> steps = {
+      &PlannerParams::max_step_forward, &PlannerParams::max_step_backward,
+      &PlannerParams::max_step_sideways, &PlannerParams::max_step_turn};
+  for (int d = 0; d < kNumDirections; ++d) {
+    const Direction dir = static_cast<Direction>(d);
+    double range_max = 0.0;
+    Params copy = params;
+    VisitParams(copy, [&](const char* key, auto&, ParamRange range, const char*) {
+      if (std::string(key) == StepLimitKey(dir)) range_max = range.max;
+    });
+    ASSERT_GT(range_max, 0.0) << StepLimitKey(dir);
+    const Params raised = RampParams(params, dir);
+    for (int e = 0; e < kNumDirections; ++e) {
+      const double nominal = params.planner.*steps[e];
+      const double expected = d == e ? std::min(2.0 * nominal, range_max) : nominal;
+      EXPECT_DOUBLE_EQ(raised.planner.*steps[e], expected) << StepLimitKey(dir) << " / " << e;
+      if (d == e) EXPECT_GT(expected, nominal);
+    }
+    // the scenario's params carry it to the engine
+    const RunSpec spec = WalkRun("w", "g", {}, ParamsYaml(raised), 1);
+    EXPECT_NEAR(sim::MakeEngineParams(Parse(spec)).planner.*steps[d], raised.planner.*steps[d],
+                1e-11);
+  }
 }
 
 GTEST_TEST(ScenariosTest, TheParamsValueSetsEveryParameterToTheSnapshot) {
