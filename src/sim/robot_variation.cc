@@ -23,19 +23,12 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 // ---------------------------------------------------------------------------------------------
-// Joint groups. The hands have no simulated servo (their measured position is their target), so
-// they belong to no group and cannot be named.
+// Joint groups (GroupOf); the hands belong to no named group and cannot be named.
 
-bool IsHand(int j) { return j == Index(Joint::kLHand) || j == Index(Joint::kRHand); }
-
-bool IsHead(int j) { return j == Index(Joint::kHeadYaw) || j == Index(Joint::kHeadPitch); }
-
-bool IsLeg(int j) {
-  return (j >= Index(Joint::kLHipYawPitch) && j <= Index(Joint::kLAnkleRoll)) ||
-         (j >= Index(Joint::kRHipRoll) && j <= Index(Joint::kRAnkleRoll));
-}
-
-bool IsArm(int j) { return !IsHand(j) && !IsHead(j) && !IsLeg(j); }
+bool IsHand(int j) { return GroupOf(static_cast<Joint>(j)) == JointGroup::kHand; }
+bool IsHead(int j) { return GroupOf(static_cast<Joint>(j)) == JointGroup::kHead; }
+bool IsLeg(int j) { return GroupOf(static_cast<Joint>(j)) == JointGroup::kLeg; }
+bool IsArm(int j) { return GroupOf(static_cast<Joint>(j)) == JointGroup::kArm; }
 
 bool InGroup(const std::string& group, int j) {
   if (group == "legs") return IsLeg(j);
@@ -549,6 +542,32 @@ std::string FormatRobotVariationYaml(const RobotVariation& v) {
   if (v.extra_latency_s != 0.0) s << "extra_latency_s: " << Num(v.extra_latency_s) << "\n";
   if (v.IsNominal()) s << "{}\n";
   return s.str();
+}
+
+JointGroup GroupOf(Joint joint) {
+  switch (joint) {
+    case Joint::kHeadYaw:
+    case Joint::kHeadPitch:
+      return JointGroup::kHead;
+    case Joint::kLHipYawPitch:
+    case Joint::kLHipRoll:
+    case Joint::kLHipPitch:
+    case Joint::kLKneePitch:
+    case Joint::kLAnklePitch:
+    case Joint::kLAnkleRoll:
+    case Joint::kRHipYawPitch:
+    case Joint::kRHipRoll:
+    case Joint::kRHipPitch:
+    case Joint::kRKneePitch:
+    case Joint::kRAnklePitch:
+    case Joint::kRAnkleRoll:
+      return JointGroup::kLeg;
+    case Joint::kLHand:
+    case Joint::kRHand:
+      return JointGroup::kHand;
+    default:
+      return JointGroup::kArm;
+  }
 }
 
 }  // namespace lipmwalk::sim

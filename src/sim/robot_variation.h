@@ -48,6 +48,14 @@
 
 namespace lipmwalk::sim {
 
+/// The joint groups of the simulated robot (the `legs` / `arms` / `head` of a variation's
+/// per-joint fields, the servo's parameter groups). The hands have no simulated servo: their
+/// measured position is their target.
+enum class JointGroup { kHead, kArm, kLeg, kHand };
+
+/// The group of a joint (RHipYawPitch: a leg joint, like the motor it shares).
+JointGroup GroupOf(Joint joint);
+
 class RobotVariationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -4,34 +4,6 @@
 #include <cmath>
 
 namespace lipmwalk::sim {
-namespace {
-
-enum class Group { kHead, kArm, kLeg };
-
-Group GroupOf(Joint j) {
-  switch (j) {
-    case Joint::kHeadYaw:
-    case Joint::kHeadPitch:
-      return Group::kHead;
-    case Joint::kLHipYawPitch:
-    case Joint::kLHipRoll:
-    case Joint::kLHipPitch:
-    case Joint::kLKneePitch:
-    case Joint::kLAnklePitch:
-    case Joint::kLAnkleRoll:
-    case Joint::kRHipYawPitch:
-    case Joint::kRHipRoll:
-    case Joint::kRHipPitch:
-    case Joint::kRKneePitch:
-    case Joint::kRAnklePitch:
-    case Joint::kRAnkleRoll:
-      return Group::kLeg;
-    default:
-      return Group::kArm;
-  }
-}
-
-}  // namespace
 
 std::array<ServoParams, kNumJoints> ComputeServoParams(const body::RobotData& data,
                                                        const ModelOptions& model,
@@ -45,13 +17,14 @@ std::array<ServoParams, kNumJoints> ComputeServoParams(const body::RobotData& da
     const int v = joint == Joint::kRHipYawPitch ? Index(Joint::kLHipYawPitch) : i;
     ServoParams& p = params[i];
     switch (GroupOf(joint)) {
-      case Group::kHead:
+      case JointGroup::kHead:
         p.e_sat = options.saturation_error_head;
         break;
-      case Group::kLeg:
+      case JointGroup::kLeg:
         p.e_sat = options.saturation_error_legs;
         break;
-      case Group::kArm:
+      case JointGroup::kArm:
+      case JointGroup::kHand:  // no simulated servo; the arms' value, as before
         p.e_sat = options.saturation_error_arms;
         break;
     }
@@ -61,7 +34,7 @@ std::array<ServoParams, kNumJoints> ComputeServoParams(const body::RobotData& da
     p.no_load_speed = jd.motor.no_load_speed / k;
     // nominal friction from the nominal motor (the gear does not weaken with the magnet)
     const double friction_scale = variation.joint_friction_scale[v];
-    const bool coulomb = GroupOf(joint) == Group::kLeg || !options.coulomb_friction_legs_only;
+    const bool coulomb = GroupOf(joint) == JointGroup::kLeg || !options.coulomb_friction_legs_only;
     p.coulomb = coulomb ? options.coulomb_friction_share * tau_nominal * friction_scale : 0.0;
     p.viscous =
         options.viscous_friction_share * tau_nominal / jd.motor.no_load_speed * friction_scale;
