@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/temp_dir.h"
 #include "sim/stand_controller.h"
 
 namespace lipmwalk::sim {
@@ -24,17 +25,7 @@ std::string Env(const char* name) {
   return v != nullptr ? v : ".";
 }
 
-// A fresh directory of this process, removed at the end of the test.
-struct TempDir {
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("lipmwalk_runner_" + std::to_string(getpid()) + "_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path path;
-};
+using lipmwalk::testing::TempDir;
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "common/temp_dir.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 
@@ -20,16 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("lipmwalk_sysid_" + std::to_string(getpid()) + "_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path path;
-};
+using lipmwalk::testing::TempDir;
 
 // A record of a simulated run: `body` is the scenario text, `v` the hidden robot.
 record::Record Simulate(const std::string& body, const sim::RobotVariation& v,

@@ -9,21 +9,13 @@
 #include <sstream>
 #include <string>
 
+#include "common/temp_dir.h"
+
 namespace lipmwalk::tune::testing {
 
 namespace fs = std::filesystem;
 
-// A fresh folder of this process, removed at the end of the test.
-struct TempDir {
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("lipmwalk_tune_" + std::to_string(getpid()) + "_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path path;
-};
+using lipmwalk::testing::TempDir;
 
 inline void WriteText(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
