@@ -1,7 +1,6 @@
 #include "sim/runner.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>

@@ -1,8 +1,6 @@
 // Helpers of the tune tests: a temporary folder and small scenario texts.
 #pragma once
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
