@@ -107,8 +107,6 @@ struct WalkingEngine::Impl {
       const double torso_turn = 0.5 * WrapAngle(commanded.theta + slot.feet.step.theta);
       step.theta = WrapAngle(commanded.theta - torso_turn +
                              observer::TakeStepYaw(torso_turn, kMaxGyroYawDeviation, &gyro_yaw));
-    } else {
-      observer::StartGyroStep(&gyro_yaw);
     }
     return step;
   }
@@ -299,8 +297,10 @@ struct WalkingEngine::Impl {
       pitch = orientation.pitch;
     }
     // the gyro's rotation about the vertical (its bias estimated while standing)
-    observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
-                            walk_state == WalkState::kStanding, kGyroBiasTimeConstant, &gyro_yaw);
+    if (params.observer.gyro_odometry) {
+      observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
+                              walk_state == WalkState::kStanding, kGyroBiasTimeConstant, &gyro_yaw);
+    }
     const engine::MeasuredCom measured = engine::MeasureCom(model, sensors.q, roll, pitch);
     debug.feet_measured = measured.X_LR;
     const bool measurement_ok = !(sensors.faults & (kFaultJointPosition | kFaultImu));
