@@ -41,6 +41,7 @@ body_motion:
   max_torso_roll: 0.08            # [rad] ... clipped to this: the lagging roll joints leave the swing sole up at the support change beyond it (doc/engine.md)
   arm_swing_per_step: 5.0         # [rad/m] shoulder pitch swing per metre of step x
   com_lift: 0.0                   # [m] CoM raised at mid-phase relative to the support change
+  upper_body_speed: 3.0           # [rad/s] requested head and arm angles are approached at most this fast
 
 planner:                         # walk request -> steps
   max_speed_forward: 0.30        # [m/s]

@@ -80,6 +80,12 @@ struct BodyMotionParams {
   double max_torso_roll = 0.08;
   double arm_swing_per_step = 5.0;  ///< shoulder pitch swing per metre of step x [rad/m]
   double com_lift = 0.0;            ///< CoM raised at mid-phase relative to the support change [m]
+  /// The head and arm targets move at most this fast towards a requested angle (WalkRequest::
+  /// upper_body) and back to the engine's own when a part is released [rad/s]. A request that jumps
+  /// becomes a ramp; the gait's arm swing (at most about 1 rad/s) is never limited by it.
+  /// *Estimated* choice: about half the slowest head or arm joint's no-load speed (6.47 rad/s,
+  /// data/nao/nao_model.json), so the ramp is one every one of those motors can follow.
+  double upper_body_speed = 3.0;
 };
 
 /// Walk request -> steps.
@@ -252,6 +258,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("body_motion.max_torso_roll", bm.max_torso_roll, ParamRange{0.0, 0.5}, "rad");
   visit("body_motion.arm_swing_per_step", bm.arm_swing_per_step, ParamRange{-10.0, 10.0}, "rad/m");
   visit("body_motion.com_lift", bm.com_lift, ParamRange{-0.01, 0.01}, "m");
+  visit("body_motion.upper_body_speed", bm.upper_body_speed, ParamRange{0.1, 10.0}, "rad/s");
 
   auto& pl = p.planner;
   visit("planner.max_speed_forward", pl.max_speed_forward, ParamRange{0.0, 0.6}, "m/s");
@@ -316,5 +323,11 @@ struct ParamError {
 
 /// Checks ranges and relations between parameters. No allocation, no exceptions.
 ParamError ValidateParams(const Params& params);
+
+/// The parameters a share `s` of the way from `from` to `to`: every double parameter of
+/// VisitParams linearly, from + s (to - from); every int and bool parameter, and anything not in
+/// VisitParams, `to`'s. s = 0 gives `from`'s doubles, s = 1 exactly `to`. (WalkingEngine::SetParams
+/// blends a run-time change with it.) `out` must not be `from`. No allocation, no exceptions.
+void InterpolateParams(const Params& from, const Params& to, double s, Params* out);
 
 }  // namespace lipmwalk

@@ -4,8 +4,8 @@
 //   - Rejected, the last valid request stays in force and MotionOutput::debug.faults carries
 //     kFaultRequest (counted in debug.rejected_requests): a mode outside Mode; a NaN or infinity
 //     in any field, also in those the mode does not use (speed, target, target_speed_ratio, all
-//     kMaxRequestedSteps steps); num_steps < 0 or > kMaxRequestedSteps; target_speed_ratio <= 0.
-//     Before the first valid request the stand request is in force.
+//     kMaxRequestedSteps steps, upper_body); num_steps < 0 or > kMaxRequestedSteps;
+//     target_speed_ratio <= 0. Before the first valid request the stand request is in force.
 //   - Clipped, silently: the speed into the speed limits (as always); target_speed_ratio into
 //     [0.05, 1]; a target farther than 100 m (engine::kMaxTargetDistance) to 100 m along its
 //     direction; each step of the list into the step limits (planner.max_step_*).
@@ -29,6 +29,23 @@ struct StepRequest {
 
 inline constexpr int kMaxRequestedSteps = 16;
 
+/// Head and arm angles a caller commands through the engine (a behaviour's head control, arms
+/// held back near an obstacle), in any mode. Their mass is part of the CoM placement: the legs
+/// move so that the whole body's CoM stays where the gait puts it. The engine approaches the
+/// requested angles (and, when a part is released, its own ones) at most at
+/// body_motion.upper_body_speed, and never beyond the joint limits.
+struct UpperBodyRequest {
+  bool head = false;  ///< take head_yaw_rad / head_pitch_rad; false: the engine's head (0, 0)
+  double head_yaw_rad = 0.0;
+  double head_pitch_rad = 0.0;
+  /// take left_arm_rad / right_arm_rad; false: the engine's arms (the stance with the gait's swing)
+  bool arms = false;
+  /// ShoulderPitch, ShoulderRoll, ElbowYaw, ElbowRoll, WristYaw [rad] (the Nao's own angles per
+  /// side, not mirrored), then Hand (0 closed .. 1 open)
+  std::array<double, 6> left_arm_rad{};
+  std::array<double, 6> right_arm_rad{};
+};
+
 struct WalkRequest {
   enum class Mode : int {
     kStand = 0,   ///< stop (finishing the current step) and stand
@@ -51,6 +68,8 @@ struct WalkRequest {
   int num_steps = 0;  ///< 0..kMaxRequestedSteps, else the request is rejected (any mode)
   /// Incremented by the caller to re-issue an identical target or step list.
   std::uint32_t id = 0;
+  /// Head and arms (any mode); a non-finite angle rejects the whole request.
+  UpperBodyRequest upper_body;
 };
 
 }  // namespace lipmwalk

@@ -60,9 +60,21 @@ class WalkingEngine {
   LolaJointArray JointLowerLimits() const noexcept;
   LolaJointArray JointUpperLimits() const noexcept;
 
+  /// Changes the parameters at run time (between games, by a tuning tool, for a game situation):
+  /// checked like the constructor's (ValidateParams; an invalid set is refused with the error
+  /// naming its key, and the engine keeps its parameters), then taken over at the next step
+  /// boundary (the next support change, or the start or end of a walk; at once while standing)
+  /// and blended from the values in force to the new ones over 0.5 s (InterpolateParams: the
+  /// doubles linearly, ints and bools at once), so that no joint target jumps. robot_version and
+  /// cycle_time cannot change (the body model, the cycle): refused. A later call replaces a change
+  /// that has not been taken over yet. Not inside Update; no allocation, no exception.
+  ParamError SetParams(const Params& params) noexcept;
+
+  /// The parameters in force this cycle (during a SetParams blend: the blended ones).
   const Params& params() const noexcept;
 
  private:
+  static JointArray CalcStandPosture(const Params& params) noexcept;
   LolaJointArray WithCalibration(LolaJointArray q) const noexcept;
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,6 +1,7 @@
 #include "lipmwalk/params.h"
 
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 
 namespace lipmwalk {
@@ -20,7 +21,32 @@ struct RangeChecker {
   }
 };
 
+// Sets each visited double of *out (a copy of `to`) between from's and to's, found at the same
+// offset in the two (Params is a standard-layout aggregate).
+struct Interpolator {
+  const Params* out_base;
+  const Params* from;
+  const Params* to;
+  double s;
+  template <class T>
+  void operator()(const char* /*key*/, T& value, ParamRange /*range*/, const char* /*unit*/) const {
+    if constexpr (std::is_same_v<T, double>) {
+      const std::ptrdiff_t offset =
+          reinterpret_cast<const char*>(&value) - reinterpret_cast<const char*>(out_base);
+      const double a =
+          *reinterpret_cast<const double*>(reinterpret_cast<const char*>(from) + offset);
+      const double b = *reinterpret_cast<const double*>(reinterpret_cast<const char*>(to) + offset);
+      value = s >= 1.0 ? b : a + s * (b - a);
+    }
+  }
+};
+
 }  // namespace
+
+void InterpolateParams(const Params& from, const Params& to, double s, Params* out) {
+  *out = to;
+  VisitParams(*out, Interpolator{out, &from, &to, s});
+}
 
 ParamError ValidateParams(const Params& params) {
   ParamError error;

@@ -39,6 +39,28 @@ GTEST_TEST(ParamsTest, OutOfRangeAndNaNAreRejectedWithTheKey) {
   EXPECT_STREQ(e.reason, "not a finite number");
 }
 
+GTEST_TEST(ParamsTest, InterpolateMovesTheDoublesAndTakesTheRestFromTheEnd) {
+  Params from;
+  Params to;
+  to.stance.com_height = from.stance.com_height - 0.02;
+  to.observer.enabled = !from.observer.enabled;
+  to.observer.orientation_source = 1 - from.observer.orientation_source;
+  to.calibration.joint_offset[3] = 0.01;
+  Params out;
+  InterpolateParams(from, to, 0.0, &out);
+  EXPECT_EQ(out.stance.com_height, from.stance.com_height);
+  EXPECT_EQ(out.calibration.joint_offset[3], 0.0);
+  EXPECT_EQ(out.observer.enabled, to.observer.enabled);  // ints and bools: the end's at once
+  EXPECT_EQ(out.observer.orientation_source, to.observer.orientation_source);
+  InterpolateParams(from, to, 0.25, &out);
+  EXPECT_DOUBLE_EQ(out.stance.com_height, from.stance.com_height - 0.005);
+  EXPECT_DOUBLE_EQ(out.calibration.joint_offset[3], 0.0025);
+  EXPECT_EQ(out.stance.foot_y, from.stance.foot_y);  // equal ends stay exactly
+  InterpolateParams(from, to, 1.0, &out);
+  EXPECT_EQ(out.stance.com_height, to.stance.com_height);  // exactly the end
+  EXPECT_EQ(out.calibration.joint_offset[3], 0.01);
+}
+
 GTEST_TEST(ParamsTest, RelationsAreChecked) {
   Params p;
   p.pendulum.balance_pivot_x_max = 0.001;  // inside the planning cap of 0.004

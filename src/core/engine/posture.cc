@@ -48,6 +48,9 @@ body::ComPlacementResult SolvePosture(const body::BodyModel& model, const Stance
                                       const PostureTarget& target, Eigen::Vector3d* p_FT,
                                       JointArray* q) {
   SetArmsAndHead(stance, target.arm_swing, q);
+  if (target.has_upper_body) {
+    for (const Joint j : kUpperBodyJoints) (*q)[Index(j)] = target.upper_body[Index(j)];
+  }
   const Eigen::Matrix3d R_FT =
       TorsoRotation(target.torso_roll, target.torso_pitch, target.torso_yaw);
   const body::ComPlacementResult result =

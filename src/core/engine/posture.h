@@ -26,7 +26,18 @@ struct PostureTarget {
   /// Weight of the left leg in the shared HipYawPitch (body::SolveLegIk); the engine never
   /// changes it: the mean, whichever leg supports.
   double left_weight = 0.5;
+  /// When set, the head and arm joints (kUpperBodyJoints) of `upper_body` replace the stance's
+  /// (SetArmsAndHead) before the CoM placement, so their mass is placed with them [rad].
+  bool has_upper_body = false;
+  JointArray upper_body{};
 };
+
+/// The joints that are not legs: head, arms, hands.
+inline constexpr std::array<Joint, 14> kUpperBodyJoints = {
+    Joint::kHeadYaw,        Joint::kHeadPitch,     Joint::kLShoulderPitch, Joint::kLShoulderRoll,
+    Joint::kLElbowYaw,      Joint::kLElbowRoll,    Joint::kLWristYaw,      Joint::kLHand,
+    Joint::kRShoulderPitch, Joint::kRShoulderRoll, Joint::kRElbowYaw,      Joint::kRElbowRoll,
+    Joint::kRWristYaw,      Joint::kRHand};
 
 /// Sole pose as a rigid transform: translation (x, y, z), rotation Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Isometry3d ToIsometry(const SolePose& pose);
@@ -41,7 +52,8 @@ double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target
 /// The arm and head joints of the stance with the given arm swing (left arm forward for > 0).
 void SetArmsAndHead(const StanceParams& stance, double arm_swing, JointArray* q);
 
-/// Joint targets for a posture: arms and head from the stance, legs from the CoM placement (leg IK
+/// Joint targets for a posture: arms and head from the stance (or target.upper_body), legs from the
+/// CoM placement (leg IK
 /// with the shared HipYawPitch), clamped to the joint limits. p_FT is the torso position guess in
 /// F (in: last cycle's, out: this cycle's). Per cycle: no allocation.
 body::ComPlacementResult SolvePosture(const body::BodyModel& model, const StanceParams& stance,

@@ -36,6 +36,11 @@ RequestVerdict ValidateRequest(const PlannerParams& params, const WalkRequest& r
   bool finite = IsFinite(request.speed) && IsFinite(request.target) &&
                 std::isfinite(request.target_speed_ratio);
   for (const StepRequest& s : request.steps) finite = finite && IsFinite(s.step);
+  const UpperBodyRequest& ub = request.upper_body;
+  finite = finite && std::isfinite(ub.head_yaw_rad) && std::isfinite(ub.head_pitch_rad);
+  for (int i = 0; i < 6; ++i) {
+    finite = finite && std::isfinite(ub.left_arm_rad[i]) && std::isfinite(ub.right_arm_rad[i]);
+  }
   if (!finite) {
     verdict.error = RequestError::kNonFinite;
     return verdict;

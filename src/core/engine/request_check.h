@@ -9,9 +9,9 @@
 //
 // The rules (also in include/lipmwalk/walk_request.h, for the caller):
 //   - Rejected (the last valid request stays in force, kFaultRequest is set): a mode outside the
-//     enum; any NaN or infinity in any field, the fields the mode does not use included (a
-//     non-finite number is never a legitimate value, it means a corrupted request); num_steps
-//     outside [0, kMaxRequestedSteps]; target_speed_ratio <= 0.
+//     enum; any NaN or infinity in any field (upper_body's too), the fields the mode does not use
+//     included (a non-finite number is never a legitimate value, it means a corrupted request);
+//     num_steps outside [0, kMaxRequestedSteps]; target_speed_ratio <= 0.
 //   - Clipped (silently, like a speed beyond the limits always was): target_speed_ratio above 1
 //     to 1 (below 0.05 the planner's latch raises it to 0.05, LatchRequest); a target farther
 //     than kMaxTargetDistance to that distance along its direction (its heading is left as is:

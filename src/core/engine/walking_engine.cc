@@ -31,6 +31,10 @@ namespace {
 using pendulum::PhaseType;
 
 constexpr double kInitialBlendDuration = 1.0;  // [s] from the measured posture into the stand
+// [s] a run-time parameter change (WalkingEngine::SetParams) blends over this long: two steps at
+// the default phase of 0.25 s, so the posture it changes moves at most about as fast as a step
+// moves the legs
+constexpr double kParamBlendDuration = 0.5;
 // [m/s] the resting CoM drifts back to the stand frame's origin at this speed
 constexpr double kStandRecentreSpeed = 0.02;
 // A refit that moves the phase time by more than this is implausible (the refit is ill-conditioned
@@ -110,6 +114,80 @@ struct WalkingEngine::Impl {
     innovation_bias = Eigen::Vector2d::Zero();
     commanded_phase_id = 0;
     phase_id = 0;
+    engine::SetArmsAndHead(params.stance, 0.0, &upper_q);
+    upper_follows_own = true;
+  }
+
+  // A run-time parameter change (WalkingEngine::SetParams): taken over at the next step boundary
+  // (a support change, the start or the end of a walk; at once while standing or before the first
+  // cycle), then blended over kParamBlendDuration. Called first in each cycle.
+  void AdvanceParamChange() {
+    if (param_pending) {
+      if (!initialized) {
+        param_pending = false;
+        param_to = param_next;
+        params = param_to;
+        param_progress = 1.0;
+        stand_q = pending_stand_q;
+        stiffness = engine::MakeStiffness(params.stiffness);
+        return;
+      }
+      if (walk_state == WalkState::kStanding || phase_id != param_phase_at_request) {
+        param_pending = false;
+        param_from = params;
+        param_to = param_next;
+        param_progress = 0.0;
+        stand_q = pending_stand_q;
+      }
+    }
+    if (param_progress < 1.0) {
+      param_progress = std::min(1.0, param_progress + param_to.cycle_time / kParamBlendDuration);
+      InterpolateParams(param_from, param_to, engine::Blend(param_progress), &params);
+      stiffness = engine::MakeStiffness(params.stiffness);
+    }
+  }
+
+  // The head and arm targets of this cycle (walk_request.h UpperBodyRequest): the request's where
+  // it sets a part (within the joint limits), the engine's own (the stance with the arm swing)
+  // elsewhere, approached at body_motion.upper_body_speed; once back on its own, exactly its own.
+  void UpdateUpperBody(double arm_swing) {
+    JointArray own{};
+    engine::SetArmsAndHead(params.stance, arm_swing, &own);
+    const UpperBodyRequest& ub = request_in_force.upper_body;
+    if (upper_follows_own && !ub.head && !ub.arms) {
+      upper_q = own;
+      return;
+    }
+    JointArray want = own;
+    auto set = [&](Joint j, double v) {
+      const body::JointModel& m = model.joints[Index(j)];
+      want[Index(j)] = std::clamp(v, m.q_min, m.q_max);
+    };
+    if (ub.head) {
+      set(Joint::kHeadYaw, ub.head_yaw_rad);
+      set(Joint::kHeadPitch, ub.head_pitch_rad);
+    }
+    if (ub.arms) {
+      for (int k = 0; k < 5; ++k) {
+        set(static_cast<Joint>(Index(Joint::kLShoulderPitch) + k), ub.left_arm_rad[k]);
+        set(static_cast<Joint>(Index(Joint::kRShoulderPitch) + k), ub.right_arm_rad[k]);
+      }
+      set(Joint::kLHand, ub.left_arm_rad[5]);
+      set(Joint::kRHand, ub.right_arm_rad[5]);
+    }
+    const double max_move = params.body_motion.upper_body_speed * params.cycle_time;
+    bool reached = true;
+    for (const Joint j : engine::kUpperBodyJoints) {
+      const int i = Index(j);
+      const double d = want[i] - upper_q[i];
+      if (std::abs(d) > max_move) {
+        upper_q[i] += d > 0.0 ? max_move : -max_move;
+        reached = false;
+      } else {
+        upper_q[i] = want[i];
+      }
+    }
+    upper_follows_own = reached && !ub.head && !ub.arms;
   }
 
   double NominalDuration() const { return params.pendulum.single_support_duration; }
@@ -303,6 +381,7 @@ struct WalkingEngine::Impl {
 
   MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
     const auto t_start = std::chrono::steady_clock::now();
+    AdvanceParamChange();
     const double dt = params.cycle_time;
     MotionOutput out;
     WalkDebug& debug = out.debug;
@@ -503,6 +582,9 @@ struct WalkingEngine::Impl {
     target.torso_roll = engine::CalcTorsoRoll(params.body_motion, target);
     target.arm_swing =
         params.body_motion.arm_swing_per_step * 0.5 * (target.right.x - target.left.x);
+    UpdateUpperBody(target.arm_swing);
+    target.has_upper_body = true;
+    target.upper_body = upper_q;
 
     // act: CoM placement and leg IK (warm-started from the last cycle, moved into this frame)
     if (commanded_id != commanded_phase_id) {
@@ -643,10 +725,10 @@ struct WalkingEngine::Impl {
     odometry = last_odometry;
   }
 
-  // parameters and model: immutable
-  const Params params;
+  // parameters (changed only by SetParams, AdvanceParamChange) and model (immutable)
+  Params params;
   const body::BodyModel model;
-  const LolaJointArray stiffness;
+  LolaJointArray stiffness;
   JointArray max_joint_step{};  // no-load speed x cycle: the fastest a target may move [rad]
   JointArray stand_q{};
 
@@ -683,17 +765,22 @@ struct WalkingEngine::Impl {
   std::uint32_t rejected_requests = 0;
   std::uint32_t frozen_frames = 0;
   std::uint32_t non_finite_outputs = 0;
+  // the head and arms (UpdateUpperBody)
+  JointArray upper_q{};           // this cycle's head and arm targets [rad]
+  bool upper_follows_own = true;  // no request and back on the engine's own angles
+  // a run-time parameter change (AdvanceParamChange)
+  Params param_from;               // the blend's start ...
+  Params param_to;                 // ... and end
+  Params param_next;               // asked for, waiting for the next step boundary
+  bool param_pending = false;      // param_next waits
+  int param_phase_at_request = 0;  // phase_id when it was asked for
+  double param_progress = 1.0;     // of the blend, 0..1 (1: none running)
+  JointArray pending_stand_q{};    // the stand posture of param_to
 };
 
-WalkingEngine::WalkingEngine(const Params& params) {
-  const ParamError error = ValidateParams(params);
-  if (error.key != nullptr) {
-    throw std::invalid_argument(std::string("invalid parameter '") + error.key +
-                                "': " + error.reason);
-  }
-  impl_ = std::make_unique<Impl>(params);
-  // the stand posture: the engine's output at rest, without a measured posture to blend from
-  Impl probe(params);
+// The engine's output at rest, without a measured posture to blend from (StandPosture).
+JointArray WalkingEngine::CalcStandPosture(const Params& params) noexcept {
+  WalkingEngine::Impl probe(params);
   SensorFrame frame;
   probe.initialized = true;
   probe.blend = 1.0;
@@ -702,7 +789,34 @@ WalkingEngine::WalkingEngine(const Params& params) {
   probe.last_q.fill(0.0);
   probe.last_q[Index(Joint::kLKneePitch)] = probe.last_q[Index(Joint::kRKneePitch)] = 0.5;
   const MotionOutput out = probe.Update(frame, WalkRequest{});
-  impl_->stand_q = FromLola(out.joint_target);
+  return FromLola(out.joint_target);
+}
+
+WalkingEngine::WalkingEngine(const Params& params) {
+  const ParamError error = ValidateParams(params);
+  if (error.key != nullptr) {
+    throw std::invalid_argument(std::string("invalid parameter '") + error.key +
+                                "': " + error.reason);
+  }
+  impl_ = std::make_unique<Impl>(params);
+  impl_->stand_q = CalcStandPosture(params);
+}
+
+ParamError WalkingEngine::SetParams(const Params& params) noexcept {
+  const ParamError error = ValidateParams(params);
+  if (error.key != nullptr) return error;
+  Impl& impl = *impl_;
+  if (params.robot_version != impl.params.robot_version) {
+    return {"robot_version", "cannot change at run time (the body model)"};
+  }
+  if (params.cycle_time != impl.params.cycle_time) {
+    return {"cycle_time", "cannot change at run time"};
+  }
+  impl.param_next = params;
+  impl.pending_stand_q = CalcStandPosture(params);
+  impl.param_pending = true;
+  impl.param_phase_at_request = impl.phase_id;
+  return {};
 }
 
 LolaJointArray WalkingEngine::WithCalibration(LolaJointArray q) const noexcept {
