@@ -4,7 +4,10 @@
 // The bytes are a program of cycles. Each step starts with an op byte: bit 0 reads a new walk
 // request (mode, speed, target, ratio, steps, id; numbers from FuzzInput::Double), bits 1-4
 // overwrite parts of that cycle's sensor frame (joint angles, the IMU, the FSRs, the time) with
-// fuzzed numbers, bits 5-7 repeat the cycle 1 to 8 times; op 0x1f resets the engine. Between the
+// fuzzed numbers, bits 5-7 repeat the cycle 1 to 8 times; op 0x1f resets the engine; op 0x3f
+// asks for a run-time parameter change (WalkingEngine::SetParams: the posture's parameters moved
+// by fuzzed amounts, valid or not). A request also carries a fuzzed head and arm request
+// (UpperBodyRequest) when its next byte says so. Between the
 // overwrites the frame is the kinematic echo of the previous cycle's targets (the robot is
 // exactly where it was told to be, its support sole flat, the time advancing by the cycle), so
 // that the engine walks as on a robot and the fuzzed values hit a walking engine.
@@ -123,7 +126,32 @@ WalkRequest ReadRequest(FuzzInput* in, const WalkRequest& previous) {
       }
       break;
   }
+  const std::uint8_t upper = in->Byte();
+  if (upper & 0x01) {
+    r.upper_body.head = (upper & 0x02) != 0;
+    r.upper_body.head_yaw_rad = in->Double(3.0);
+    r.upper_body.head_pitch_rad = in->Double(1.0);
+  }
+  if (upper & 0x04) {
+    r.upper_body.arms = (upper & 0x08) != 0;
+    for (int k = 0; k < 6; ++k) {
+      r.upper_body.left_arm_rad[k] = in->Double(3.0);
+      r.upper_body.right_arm_rad[k] = in->Double(3.0);
+    }
+  }
   return r;
+}
+
+// A run-time parameter change: the defaults with the posture's parameters moved (SetParams
+// refuses what is invalid, non-finite and out of range included).
+Params ReadParams(FuzzInput* in) {
+  Params p;
+  p.stance.com_height += in->Double(0.05);
+  p.stance.foot_y += in->Double(0.02);
+  p.stance.torso_pitch += in->Double(0.2);
+  p.pendulum.single_support_duration += in->Double(0.1);
+  p.planner.max_speed_forward += in->Double(0.2);
+  return p;
 }
 
 // Overwrites parts of the frame as the op byte says.
@@ -185,6 +213,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t op = in.Byte();
     if (op == 0x1f) {
       engine.Reset();
+      continue;
+    }
+    if (op == 0x3f) {
+      engine.SetParams(ReadParams(&in));
       continue;
     }
     if (op & 0x01) request = ReadRequest(&in, request);

@@ -51,6 +51,10 @@ ParseResult ParseRequestLine(const std::string& line, WalkRequest* request, std:
   if (words.empty()) return ParseResult::kEmpty;
 
   const std::string& verb = words[0];
+  if (verb == "head" && words.size() == 2 && words[1] == "off") {
+    request->upper_body.head = false;
+    return ParseResult::kRequest;
+  }
   std::string why;
   std::vector<double> args;
   for (std::size_t k = 1; k < words.size(); ++k) {
@@ -118,8 +122,19 @@ ParseResult ParseRequestLine(const std::string& line, WalkRequest* request, std:
       r.steps[k].step = {args[3 * k], args[3 * k + 1], args[3 * k + 2]};
     }
     ++r.id;
+  } else if (verb == "head") {
+    if (args.size() != 2) return wrong("head YAW PITCH  [rad rad], or head off");
+    if (!InRange("head", "YAW", args[0], L::kHeadAngle, "rad", &why) ||
+        !InRange("head", "PITCH", args[1], L::kHeadAngle, "rad", &why)) {
+      return out_of_range();
+    }
+    r.upper_body.head = true;
+    r.upper_body.head_yaw_rad = args[0];
+    r.upper_body.head_pitch_rad = args[1];
   } else {
-    if (error) *error = "unknown command '" + verb + "' (stand, speed, target, steps, quit)";
+    if (error) {
+      *error = "unknown command '" + verb + "' (stand, speed, target, steps, head, quit)";
+    }
     return ParseResult::kError;
   }
   *request = r;

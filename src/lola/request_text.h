@@ -8,6 +8,9 @@
 //   target X Y THETA [RATIO]       walk to this pose (relative to the robot now), at most RATIO of
 //                                  the speed limits (0 < RATIO <= 1, default 1)
 //   steps X Y THETA [X Y THETA]... walk these steps (at most kMaxRequestedSteps), then stand
+//   head YAW PITCH                 turn the head to these angles (the walk goes on as it was;
+//                                  the engine clips them to the joint limits)
+//   head off                       give the head back to the engine (0, 0)
 //   quit                           stand, then end the program
 //
 // Bad input is rejected loudly and the previous request stays (ParseResult::kError with a message
@@ -34,6 +37,8 @@ struct RequestTextLimits {
   static constexpr double kTargetTheta = 6.2832;  ///< [rad] target THETA (one turn)
   static constexpr double kStepXy = 0.3;          ///< [m] step X, Y (planner: 0.11 at most)
   static constexpr double kStepTheta = 3.1416;    ///< [rad] step THETA (planner: 0.9)
+  static constexpr double kHeadAngle =
+      3.1416;  ///< [rad] head YAW, PITCH (joints: yaw +-2.09, pitch -0.67..0.51)
 };
 
 enum class ParseResult : int {
@@ -47,7 +52,7 @@ enum class ParseResult : int {
 /// its id + 1, so that sending the same target again starts a new walk to it.
 ParseResult ParseRequestLine(const std::string& line, WalkRequest* request, std::string* error);
 
-/// One line describing a request, in the syntax above.
+/// One line describing a request's walk (not its head), in the syntax above.
 std::string FormatRequest(const WalkRequest& request);
 
 /// Hands requests from a reader thread to the control loop. The loop side never blocks: when

@@ -60,21 +60,21 @@ ScenarioCommand ReadCommand(const Reader& r, const YAML::Node& n, const std::str
     return n[key] ? r.Number(n[key], where + "." + key, lo, hi) : 0.0;
   };
   if (mode == "stand") {
-    r.CheckKeys(n, where, {"t", "mode"});
+    r.CheckKeys(n, where, {"t", "mode", "head"});
     q.mode = WalkRequest::Mode::kStand;
   } else if (mode == "speed") {
-    r.CheckKeys(n, where, {"t", "mode", "vx", "vy", "vtheta"});
+    r.CheckKeys(n, where, {"t", "mode", "vx", "vy", "vtheta", "head"});
     q.mode = WalkRequest::Mode::kSpeed;
     q.speed = {num("vx", -1.0, 1.0), num("vy", -1.0, 1.0), num("vtheta", -4.0, 4.0)};
   } else if (mode == "target") {
-    r.CheckKeys(n, where, {"t", "mode", "x", "y", "theta", "speed_ratio"});
+    r.CheckKeys(n, where, {"t", "mode", "x", "y", "theta", "speed_ratio", "head"});
     q.mode = WalkRequest::Mode::kTarget;
     q.target = {num("x", -100.0, 100.0), num("y", -100.0, 100.0), num("theta", -2 * kPi, 2 * kPi)};
     if (n["speed_ratio"]) {
       q.target_speed_ratio = r.Number(n["speed_ratio"], where + ".speed_ratio", 1e-3, 1.0);
     }
   } else {
-    r.CheckKeys(n, where, {"t", "mode", "steps"});
+    r.CheckKeys(n, where, {"t", "mode", "steps", "head"});
     q.mode = WalkRequest::Mode::kSteps;
     const YAML::Node steps = n["steps"];
     if (!steps || !steps.IsSequence() || steps.size() == 0 ||
@@ -92,6 +92,13 @@ ScenarioCommand ReadCommand(const Reader& r, const YAML::Node& n, const std::str
                          r.Number(s[2], key + "[2]", -kPi, kPi)};
     }
     q.num_steps = static_cast<int>(steps.size());
+  }
+  if (n["head"]) {  // [yaw, pitch] [rad]: the head request (walk_request.h UpperBodyRequest)
+    const YAML::Node h = n["head"];
+    if (!h.IsSequence() || h.size() != 2) r.Fail(h, where + ".head", "expected [yaw, pitch] [rad]");
+    q.upper_body.head = true;
+    q.upper_body.head_yaw_rad = r.Number(h[0], where + ".head[0]", -kPi, kPi);
+    q.upper_body.head_pitch_rad = r.Number(h[1], where + ".head[1]", -kPi, kPi);
   }
   return c;
 }

@@ -18,6 +18,7 @@
 //     - {t: 1.0, mode: speed, vx: 0.20, vy: 0.0, vtheta: 0.0}      # m/s, m/s, rad/s
 //     - {t: 8.0, mode: target, x: 1.0, y: 0.5, theta: 1.57}        # optional speed_ratio (0, 1]
 //     - {t: 12.0, mode: steps, steps: [[0.05, 0, 0], [0.05, 0, 0]]}  # [x, y, theta] per step
+//     - {t: 16.0, mode: speed, vx: 0.1, head: [0.5, 0.3]}  # any command: head yaw, pitch [rad]
 //   pushes:                 # force impulse / duration at the torso CoM, world axes
 //     - {t: 5.0, impulse_Ns: [0.0, 1.5, 0.0], duration_s: 0.1}
 //   robot_variation:        # the simulated robot only, never the engine (robot_variation.h)

@@ -44,6 +44,31 @@ GTEST_TEST(RequestTextTest, ParsesEachCommand) {
 }
 
 // Errors leave the request unchanged and say why.
+GTEST_TEST(RequestTextTest, HeadKeepsTheWalkAndOffReleasesIt) {
+  WalkRequest r = Parse("speed 0.2 0 0");
+  std::string error;
+  ASSERT_EQ(ParseRequestLine("head 0.5 -0.3", &r, &error), ParseResult::kRequest) << error;
+  EXPECT_EQ(r.mode, WalkRequest::Mode::kSpeed);
+  EXPECT_EQ(r.speed.x, 0.2);
+  EXPECT_TRUE(r.upper_body.head);
+  EXPECT_EQ(r.upper_body.head_yaw_rad, 0.5);
+  EXPECT_EQ(r.upper_body.head_pitch_rad, -0.3);
+  // a new walk command keeps the head
+  ASSERT_EQ(ParseRequestLine("stand", &r, &error), ParseResult::kRequest);
+  EXPECT_TRUE(r.upper_body.head);
+  ASSERT_EQ(ParseRequestLine("head off", &r, &error), ParseResult::kRequest);
+  EXPECT_FALSE(r.upper_body.head);
+  EXPECT_EQ(r.mode, WalkRequest::Mode::kStand);
+  // wrong arity, out of range, not a number: refused, the head as it was
+  ASSERT_EQ(ParseRequestLine("head 0.5 -0.3", &r, &error), ParseResult::kRequest);
+  for (const char* bad : {"head 0.1", "head 4 0", "head nan 0", "head off now"}) {
+    WalkRequest copy = r;
+    EXPECT_EQ(ParseRequestLine(bad, &copy, &error), ParseResult::kError) << bad;
+    EXPECT_FALSE(error.empty()) << bad;
+    EXPECT_EQ(copy.upper_body.head_yaw_rad, 0.5) << bad;
+  }
+}
+
 GTEST_TEST(RequestTextTest, ErrorsLeaveTheRequestUnchanged) {
   WalkRequest r;
   r.mode = WalkRequest::Mode::kSpeed;

@@ -109,6 +109,18 @@ struct BadCase {
   std::vector<const char*> expected;  // substrings of the message
 };
 
+GTEST_TEST(ScenarioTest, AnyCommandCarriesAHeadRequest) {
+  const Scenario s = ParseScenario(
+      "duration_s: 4\ncommands:\n  - {t: 0, mode: stand, head: [0.5, -0.25]}\n"
+      "  - {t: 1, mode: speed, vx: 0.1}\n",
+      "head.yaml");
+  ASSERT_EQ(s.commands.size(), 2u);
+  EXPECT_TRUE(s.commands[0].request.upper_body.head);
+  EXPECT_EQ(s.commands[0].request.upper_body.head_yaw_rad, 0.5);
+  EXPECT_EQ(s.commands[0].request.upper_body.head_pitch_rad, -0.25);
+  EXPECT_FALSE(s.commands[1].request.upper_body.head);  // each command is the whole request
+}
+
 GTEST_TEST(ScenarioTest, ErrorsNameTheFileTheLineAndTheKey) {
   const std::vector<BadCase> cases = {
       {"duration_s: 2\npushs: []\n", {"bad.yaml:2:1:", "pushs", "unknown key"}},
@@ -123,6 +135,10 @@ GTEST_TEST(ScenarioTest, ErrorsNameTheFileTheLineAndTheKey) {
       {"duration_s: 2\ncommands:\n  - {t: 1, mode: stand}\n  - {t: 0.5, mode: stand}\n",
        {"bad.yaml:4:", "commands[1].t", "increase"}},
       {"duration_s: 2\ncommands:\n  - {t: 1, mode: run}\n", {"bad.yaml:3:", "commands[0].mode"}},
+      {"duration_s: 2\ncommands:\n  - {t: 0, mode: stand, head: [0.5]}\n",
+       {"bad.yaml:3:", "commands[0].head", "[yaw, pitch]"}},
+      {"duration_s: 2\ncommands:\n  - {t: 0, mode: stand, head: [0.5, 9]}\n",
+       {"bad.yaml:3:", "commands[0].head[1]", "out of range"}},
       {"duration_s: 2\npushes:\n  - {t: 1, impulse_Ns: [1, 2], duration_s: 0.1}\n",
        {"bad.yaml:3:", "pushes[0].impulse_Ns"}},
       {"duration_s: 2\nnoise: loud\n", {"bad.yaml:2:8:", "noise", "loud"}},

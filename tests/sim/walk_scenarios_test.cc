@@ -10,7 +10,9 @@
 // replaced) walk without falling.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -84,6 +86,46 @@ GTEST_TEST(WalkScenariosTest, SidewaysRight) {
 }
 GTEST_TEST(WalkScenariosTest, TurnInPlace) { ExpectSpeed("turn_in_place.yaml", {0.0, 0.0, 1.0}); }
 GTEST_TEST(WalkScenariosTest, Mixed) { ExpectSpeed("walk_mixed.yaml", {0.15, 0.05, 0.5}); }
+
+// A head request (walk_request.h UpperBodyRequest: its mass in the CoM placement) while walking:
+// the head turned 0.6 rad and pitched down 0.45 rad (looking at a ball to the side) throughout
+// walk_forward.yaml's walk; it walks as without it (no fall, the speed within 15 %), and the
+// simulated head reaches the request.
+GTEST_TEST(WalkScenariosTest, HeadRequestWhileWalking) {
+  Scenario s = LoadScenario(SourceDir() + "/scenarios/walk_forward.yaml");
+  for (ScenarioCommand& c : s.commands) {
+    c.request.upper_body.head = true;
+    c.request.upper_body.head_yaw_rad = 0.6;
+    c.request.upper_body.head_pitch_rad = 0.45;
+  }
+  RunOptions o;
+  o.write_files = false;
+  o.write_timing = false;
+  o.window_from_s = kWalkStart + kSettle;
+  // the measured head over the window: mean and largest deviation from the request [rad]
+  double yaw_sum = 0.0, pitch_sum = 0.0, worst = 0.0;
+  int n = 0;
+  o.on_cycle = [&](const CycleRecord& c) {
+    if (c.t < kWalkStart + kSettle) return;
+    const double yaw = c.frame->joint_position[Index(Joint::kHeadYaw)];
+    const double pitch = c.frame->joint_position[Index(Joint::kHeadPitch)];
+    yaw_sum += yaw;
+    pitch_sum += pitch;
+    worst = std::max({worst, std::abs(yaw - 0.6), std::abs(pitch - 0.45)});
+    ++n;
+  };
+  const RunResult r = RunScenario(s, o);
+  ASSERT_FALSE(r.fell) << "fell at " << r.fall_time_s;
+  EXPECT_NEAR(r.window.gt_mean_velocity.x, 0.20, kSpeedTolerance * 0.20);
+  ASSERT_GT(n, 0);
+  // the yaw within an encoder step or two; the pitch sags under the head's own weight at the
+  // head's stiffness 0.5 (measured: 0.469 rad mean for 0.45), within 0.03 rad
+  EXPECT_NEAR(yaw_sum / n, 0.6, 0.01);
+  EXPECT_NEAR(pitch_sum / n, 0.45, 0.03);
+  EXPECT_GT(pitch_sum / n, 0.45);  // down, not up: the weight pulls it
+  std::printf("head request 0.6 / 0.45 rad: measured mean %.4f / %.4f, worst deviation %.4f rad\n",
+              yaw_sum / n, pitch_sum / n, worst);
+}
 
 // Forward and sideways inside the speed limits: it fell at 6.3 s before the forward steps were
 // sized by the time between pivot passages (with lateral steps the phases are asymmetric).
