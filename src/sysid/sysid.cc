@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "sim/sensors.h"
 
@@ -130,7 +132,7 @@ Replay RunReplay(const record::Record& rec, const sim::RobotVariation& v, const 
   LolaJointArray q0{};
   for (int j = 0; j < kNumLolaJoints; ++j) {
     const double m = std::isfinite(first.measured[j]) ? first.measured[j] : first.target[j];
-    q0[j] = m - v.joint_offset_rad[j];
+    q0[j] = m - v.joint_offset_rad[j] + o.initial_perturbation_rad[j];
   }
   s.Reset(FromLola(q0), first.stiffness);
   out.q.reserve(n);
@@ -228,6 +230,125 @@ double CycleOf(const record::Record& rec) {
 
 Residual Predict(const Log& log, const sim::RobotVariation& v, const FitOptions& o) {
   return Evaluate(log.rec, RunReplay(log.rec, v, ReplayFor(log, o)), ResidualFor(log));
+}
+
+int SmoothRowsStart(const record::Record& rec, double jump_rad, double settle_s) {
+  int last = -1;
+  for (std::size_t k = 1; k < rec.rows.size(); ++k) {
+    for (int j : LegJoints()) {
+      if (std::abs(rec.rows[k].target[j] - rec.rows[k - 1].target[j]) > jump_rad) {
+        last = static_cast<int>(k);
+        break;
+      }
+    }
+  }
+  if (last < 0) return -1;
+  const double t_start = rec.rows[static_cast<std::size_t>(last)].time_s + settle_s;
+  for (std::size_t k = static_cast<std::size_t>(last); k < rec.rows.size(); ++k) {
+    if (rec.rows[k].time_s >= t_start) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+double ProfileMinimum(const std::vector<double>& x, const std::vector<double>& cost) {
+  if (x.size() < 3 || x.size() != cost.size()) {
+    throw std::invalid_argument("ProfileMinimum: needs at least 3 points, as many costs as x");
+  }
+  const std::size_t best =
+      static_cast<std::size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  // c = a + b u + c2 u^2 about the centre u = x - x_mid (better conditioned)
+  const double mid = 0.5 * (x.front() + x.back());
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(x.size()), 3);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(x.size()));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double u = x[i] - mid;
+    A.row(static_cast<Eigen::Index>(i)) << 1.0, u, u * u;
+    y[static_cast<Eigen::Index>(i)] = cost[i];
+  }
+  const Eigen::Vector3d c = A.colPivHouseholderQr().solve(y);
+  if (!(c[2] > 0.0)) return x[best];
+  const double vertex = mid - c[1] / (2.0 * c[2]);
+  if (!(vertex >= x.front() && vertex <= x.back())) return x[best];
+  return vertex;
+}
+
+BacklashProfile ProfileBacklash(const std::vector<const Log*>& air, const sim::RobotVariation& v,
+                                const Parameter& p, const FitOptions& o) {
+  BacklashProfile out;
+  out.backlash_rad = out.coarse_minimum_rad = Value(p, v);
+  std::vector<std::pair<const Log*, int>> smooth;
+  for (const Log* l : air) {
+    const int start = SmoothRowsStart(l->rec);
+    if (start >= 0) smooth.push_back({l, start});
+  }
+  if (smooth.empty()) return out;
+  const auto cost_at = [&](double b) {
+    sim::RobotVariation w = v;
+    Apply(p, b, &w);
+    double sum = 0.0, terms = 0.0;
+    for (const auto& [l, start] : smooth) {
+      ResidualOptions ro = ResidualFor(*l);
+      ro.skip_rows = start;
+      const Residual r = Evaluate(l->rec, RunReplay(l->rec, w, ReplayFor(*l, o)), ro);
+      sum += r.cost * r.rows;
+      terms += r.rows;
+    }
+    ++out.evaluations;
+    return terms > 0.0 ? sum / terms : kNaN;
+  };
+  double coarse_cost = std::numeric_limits<double>::infinity();
+  const int coarse_n = static_cast<int>(std::floor((p.hi - p.lo) / o.backlash_coarse_step + 1e-9));
+  for (int i = 0; i <= coarse_n; ++i) {
+    const double b = p.lo + i * o.backlash_coarse_step;
+    const double c = cost_at(b);
+    if (c < coarse_cost) {
+      coarse_cost = c;
+      out.coarse_minimum_rad = b;
+    }
+  }
+  for (int i = -o.backlash_fine_points; i <= o.backlash_fine_points; ++i) {
+    const double b = out.coarse_minimum_rad + i * o.backlash_fine_step;
+    if (b < p.lo - 1e-12 || b > p.hi + 1e-12) continue;
+    out.b_rad.push_back(b);
+    out.cost.push_back(i == 0 ? coarse_cost : cost_at(b));
+  }
+  out.backlash_rad =
+      out.b_rad.size() >= 3 ? ProfileMinimum(out.b_rad, out.cost) : out.coarse_minimum_rad;
+  return out;
+}
+
+Residual PredictMean(const Log& log, const sim::RobotVariation& v, const FitOptions& o, int replays,
+                     unsigned seed) {
+  Residual mean;
+  if (replays <= 0) return mean;
+  std::mt19937 rng(seed);
+  const double half_step = 3.14159265358979323846 / 4096.0;  // half of 2 pi / 4096
+  std::uniform_real_distribution<double> draw(-half_step, half_step);
+  const ResidualOptions ro = ResidualFor(log);
+  const auto add = [](double* sum, double rms) { *sum += rms * rms; };
+  double legs = 0.0, left = 0.0, right = 0.0, angles = 0.0, fsr = 0.0, cost = 0.0;
+  for (int k = 0; k < replays; ++k) {
+    ReplayOptions r = ReplayFor(log, o);
+    if (k > 0) {  // the first replay is Predict's
+      for (int j : LegJoints()) r.initial_perturbation_rad[j] = draw(rng);
+    }
+    const Residual one = Evaluate(log.rec, RunReplay(log.rec, v, r), ro);
+    add(&legs, one.legs_rad);
+    add(&left, one.left_leg_rad);
+    add(&right, one.right_leg_rad);
+    add(&angles, one.torso_angles_rad);
+    add(&fsr, one.fsr_kg);
+    cost += one.cost;
+    mean.rows = one.rows;
+  }
+  const double n = static_cast<double>(replays);
+  mean.legs_rad = std::sqrt(legs / n);
+  mean.left_leg_rad = std::sqrt(left / n);
+  mean.right_leg_rad = std::sqrt(right / n);
+  mean.torso_angles_rad = std::sqrt(angles / n);
+  mean.fsr_kg = std::sqrt(fsr / n);
+  mean.cost = cost / n;
+  return mean;
 }
 
 namespace {
@@ -489,6 +610,42 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
                                 nullptr);
       }
       apply_all(servo, xs, &v);
+      // 1b. the dead band's profile on the smooth rows, then the others again with it held
+      const auto backlash_at = std::find_if(servo.begin(), servo.end(), [](const Parameter& q) {
+        return q.field == Field::kBacklash;
+      });
+      if (backlash_at != servo.end()) {
+        const Parameter bp = *backlash_at;
+        std::vector<Parameter> rest;
+        for (const Parameter& q : servo) {
+          if (q.field != Field::kBacklash) rest.push_back(q);
+        }
+        for (int pass = 0; pass < o.backlash_passes; ++pass) {
+          const BacklashProfile prof = ProfileBacklash(air, v, bp, o);
+          evaluations += prof.evaluations;
+          if (prof.evaluations == 0) break;  // no smooth rows
+          const double b = prof.backlash_rad;
+          const double coarse_best = prof.coarse_minimum_rad;
+          say("air: backlash profile, pass " + std::to_string(pass + 1) + ": coarse minimum " +
+              Num(1e3 * coarse_best, "%.2f") + " mrad, " + std::to_string(prof.evaluations) +
+              " replays of the smooth rows, fitted " + Num(1e3 * b, "%.3f") +
+              " mrad (before: " + Num(1e3 * Value(bp, v), "%.3f") + ")");
+          Apply(bp, b, &v);
+          // the other parameters with the backlash held
+          Eigen::VectorXd xr(static_cast<Eigen::Index>(rest.size()));
+          for (std::size_t i = 0; i < rest.size(); ++i) {
+            xr[static_cast<Eigen::Index>(i)] = Value(rest[i], v);
+          }
+          const LmProblem p = problem(rest, air, v);
+          xr = LevenbergMarquardt(p, xr, 2 * o.servo_iterations, say,
+                                  "air, backlash held (pass " + std::to_string(pass + 1) + ")",
+                                  nullptr, nullptr);
+          apply_all(rest, xr, &v);
+        }
+        for (std::size_t i = 0; i < servo.size(); ++i) {
+          xs[static_cast<Eigen::Index>(i)] = Value(servo[i], v);
+        }
+      }
     }
     // 2. the offsets and the IMU tilt on every log: fixed-base logs through the gravity torque,
     // floor logs also through the torso angles and the FSRs

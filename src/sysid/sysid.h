@@ -94,6 +94,9 @@ struct ReplayOptions {
   bool default_latency = true;
   sim::LatencyOptions latency;
   int max_rows = -1;  ///< replay at most this many rows (< 0: all)
+  /// Added to the replay's initial joint angles [rad] (LoLA order; PredictMean's draw of the
+  /// initial posture within the encoder's quantisation). Zero by default.
+  LolaJointArray initial_perturbation_rad{};
 };
 
 /// The replayed measurements, one entry per record row.
@@ -148,6 +151,18 @@ struct FitOptions {
   int min_static_windows = 8;
   StaticWindowOptions static_windows;
   StaticFitOptions static_fit;
+  /// Stage 1b, the dead band's profile (doc/sysid.md, run 5): after stage 1's polish, the legs'
+  /// backlash is set by a scan of its range on the air logs' smooth rows (SmoothRowsStart: the
+  /// chirp and the last hold, after the square waves) with every other parameter held: the cost
+  /// in the backlash is rough on the square waves (where each step's stick-slip rest inside the
+  /// dead band jumps with it) and Levenberg-Marquardt's local steps stall in one of its dips. The
+  /// scan: the range in coarse steps, then fine steps around the coarse minimum, the minimum of a
+  /// parabola fitted by least squares to the fine points (ProfileMinimum); then stage 1's other
+  /// parameters are polished again with the backlash held. `backlash_passes` times (0: off).
+  int backlash_passes = 2;
+  double backlash_coarse_step = 0.001;  ///< [rad]
+  double backlash_fine_step = 0.00025;  ///< [rad]
+  int backlash_fine_points = 6;         ///< fine points on each side of the coarse minimum
   /// After stage 0: Levenberg-Marquardt iterations of stage 2 on the replays of every log, along
   /// the directions stage 0 leaves at the prior (StaticFitOptions::min_singular_value) only; 0:
   /// none (those directions stay at the prior's mean).
@@ -192,6 +207,43 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o);
 
 /// The residual of a log replayed on a variation (prediction check of a held-out log).
 Residual Predict(const Log& log, const sim::RobotVariation& v, const FitOptions& o);
+
+/// The held-out prediction as an expectation over the replay's initial state: the record's first
+/// measured posture is known only to the encoder's step (2 pi / 4096), so each of `replays`
+/// replays starts from it plus an independent uniform draw in +-half a step per leg joint (a
+/// fixed seed: reproducible). Returns the residual whose group RMS values are the root of the mean
+/// squared error over the replays (cost: the mean cost; rows: one replay's). A walk's contacts
+/// switch a cycle earlier or later for an initial difference of a fraction of a milliradian
+/// (doc/sysid.md, run 5), so one replay's FSR error scatters; the mean is the fit's measure.
+Residual PredictMean(const Log& log, const sim::RobotVariation& v, const FitOptions& o, int replays,
+                     unsigned seed = 1);
+
+/// The first row of a fixed-base excitation record's smooth part: 0.5 s (settle_s) after the
+/// last cycle in which a leg joint's target jumps by more than jump_rad. The square waves of
+/// record::ExcitationTargets switch by 2 A (0.15 to 0.3 rad) and end with a jump of A (0.075 to
+/// 0.15 rad) to the chirp's start at q0; the chirp moves at most 17 mrad per 12 ms cycle and ends
+/// with a jump back to q0 of at most its amplitude A chirp_scale (0.075 rad). -1 when no target
+/// jumps (no square waves: no such segment).
+int SmoothRowsStart(const record::Record& rec, double jump_rad = 0.1, double settle_s = 0.5);
+
+/// Stage 1b's scan (FitOptions::backlash_*): the cost of the air logs' smooth rows along the
+/// backlash `p`, everything else at v's values.
+struct BacklashProfile {
+  double backlash_rad = 0.0;        ///< ProfileMinimum of the fine points
+  double coarse_minimum_rad = 0.0;  ///< the coarse scan's best
+  std::vector<double> b_rad, cost;  ///< the fine points and their costs
+  int evaluations = 0;              ///< replays
+};
+/// @param air fixed-base logs; those without smooth rows (SmoothRowsStart -1) are left out
+/// @returns backlash_rad = v's value where no log has smooth rows (evaluations 0)
+BacklashProfile ProfileBacklash(const std::vector<const Log*>& air, const sim::RobotVariation& v,
+                                const Parameter& p, const FitOptions& o);
+
+/// The minimum of a cost sampled at x: the vertex of the parabola fitted by least squares to all
+/// the points, when it opens upwards and its vertex lies within [x.front(), x.back()] (x sorted);
+/// else the sampled minimum's x.
+/// @throws std::invalid_argument for fewer than 3 points or sizes that differ
+double ProfileMinimum(const std::vector<double>& x, const std::vector<double>& cost);
 
 /// The base of a record: its `base` metadata ("fixed" or "free"); `fallback` when absent.
 /// @throws record::RecordError on another value

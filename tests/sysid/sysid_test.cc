@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/temp_dir.h"
+#include "record/excitation.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 
@@ -113,6 +114,122 @@ TEST(SysidTest, StandingShowsTheSumOfTheOffsetsAlongALeg) {
   ASSERT_EQ(fit.stages.size(), 1u);
   std::printf("%s", FitMarkdown(fit, {}, {}).c_str());
   EXPECT_LT(fit.stages[0].after.fsr_kg, 0.1 * fit.stages[0].before.fsr_kg);
+}
+
+// The air excitation's smooth part starts 0.5 s after its last jump of more than 0.1 rad, the
+// switch from the square waves (+-A, A = 0.15 rad on the pitch joints) to the chirp (which starts
+// at q0): at t = hold_s + steps_s = 9 s. The chirp's steepest change, 2 pi f1 A chirp_scale =
+// 2 pi 3 Hz 0.075 rad per second, is 17 mrad per 12 ms cycle; its end's jump back to q0 at most
+// its amplitude, 0.075 rad: neither counts.
+TEST(SysidTest, SmoothRowsStartHalfASecondAfterTheSquareWaves) {
+  const record::ExcitationSpec spec;
+  LolaJointArray q0{};
+  q0[Index(Joint::kLHipPitch)] = q0[Index(Joint::kRHipPitch)] = -0.4;
+  q0[Index(Joint::kLKneePitch)] = q0[Index(Joint::kRKneePitch)] = 0.9;
+  q0[Index(Joint::kLAnklePitch)] = q0[Index(Joint::kRAnklePitch)] = -0.5;
+  record::Record rec;
+  int first_chirp_row = -1;
+  for (int k = 0; k * 0.012 < spec.duration_s(); ++k) {
+    record::CycleRow row;
+    row.time_s = k * 0.012;
+    row.target = record::ExcitationTargets(spec, q0, row.time_s);
+    if (first_chirp_row < 0 && row.time_s - spec.hold_s - spec.steps_s >= 0.0) first_chirp_row = k;
+    rec.rows.push_back(row);
+  }
+  ASSERT_GT(first_chirp_row, 0);
+  const int start = SmoothRowsStart(rec);
+  ASSERT_GT(start, first_chirp_row);
+  EXPECT_GE(rec.rows[start].time_s, rec.rows[first_chirp_row].time_s + 0.5);
+  EXPECT_LT(rec.rows[start - 1].time_s, rec.rows[first_chirp_row].time_s + 0.5);
+  // the chirp alone has no jump
+  record::Record chirp;
+  chirp.rows.assign(rec.rows.begin() + first_chirp_row, rec.rows.end());
+  EXPECT_EQ(SmoothRowsStart(chirp), -1);
+}
+
+// Of a parabola sampled anywhere, the vertex; where the samples show no minimum inside their range
+// (concave, or monotonic), the best sample.
+TEST(SysidTest, ProfileMinimumIsTheFittedParabolasVertex) {
+  std::vector<double> x, c;
+  for (int i = -6; i <= 6; ++i) {
+    x.push_back(0.005 + 0.00025 * i);
+    c.push_back(2e4 * std::pow(x.back() - 0.0061, 2) + 0.3);
+  }
+  EXPECT_NEAR(ProfileMinimum(x, c), 0.0061, 1e-12);
+  // a symmetric ripple on the samples around the vertex leaves it in place
+  std::vector<double> rippled = c;
+  for (std::size_t i = 0; i < rippled.size(); ++i) rippled[i] += (i % 2 == 0 ? 0.01 : -0.01);
+  std::vector<double> xs{0.0049, 0.0055, 0.0061, 0.0067, 0.0073};
+  std::vector<double> cs;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    cs.push_back(2e4 * std::pow(xs[i] - 0.0061, 2) + (i % 2 == 0 ? 0.01 : -0.01));
+  }
+  EXPECT_NEAR(ProfileMinimum(xs, cs), 0.0061, 1e-12);
+  // concave: the lower end
+  std::vector<double> concave;
+  for (double xi : x) concave.push_back(-std::pow(xi - 0.0049, 2));
+  EXPECT_DOUBLE_EQ(ProfileMinimum(x, concave), x.back());
+  // a vertex beyond the samples: the best sample
+  std::vector<double> falling;
+  for (double xi : x) falling.push_back(std::pow(xi - 0.02, 2));
+  EXPECT_DOUBLE_EQ(ProfileMinimum(x, falling), x.back());
+  EXPECT_THROW(ProfileMinimum({0.0, 1.0}, {1.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(ProfileMinimum({0.0, 1.0, 2.0}, {1.0, 0.0}), std::invalid_argument);
+}
+
+// Stage 1b's scan on a 16 s air log (the square waves, the chirp) of a robot whose only
+// difference from the nominal is a 6 mrad dead band in every leg joint, with the default noise
+// (the 12-bit encoders): every other parameter exact, the smooth rows' cost is least within a
+// fine step (0.25 mrad) of the truth; from the nominal's 0 the coarse scan lands within a coarse
+// step (1 mrad).
+TEST(SysidTest, BacklashProfileFindsTheDeadBandInTheAir) {
+  TempDir dir("backlash");
+  sim::RobotVariation hidden;
+  for (int j : LegJoints()) hidden.backlash_rad[j] = 0.006;
+  const record::Record rec =
+      Simulate("controller: excite\nfixed_base: true\nduration_s: 16\nnoise: default\n", hidden,
+               dir.path / "air.csv");
+  const Log air = AirLog(rec);
+  FitOptions o;
+  const Parameter backlash = AirParameters()[2];
+  ASSERT_EQ(backlash.field, Field::kBacklash);
+  const BacklashProfile p = ProfileBacklash({&air}, sim::RobotVariation{}, backlash, o);
+  std::printf("coarse %.2f mrad, fitted %.3f mrad, %d replays\n", 1e3 * p.coarse_minimum_rad,
+              1e3 * p.backlash_rad, p.evaluations);
+  EXPECT_NEAR(p.coarse_minimum_rad, 0.006, o.backlash_coarse_step);
+  EXPECT_NEAR(p.backlash_rad, 0.006, o.backlash_fine_step);
+  // 31 coarse points over [0, 30 mrad], 12 fine ones
+  EXPECT_EQ(p.evaluations, 31 + 2 * o.backlash_fine_points);
+  // a log without square waves has no smooth rows: nothing is replayed
+  const Log stand{"stand", record::Record{}, true};
+  const BacklashProfile none = ProfileBacklash({&stand}, hidden, backlash, o);
+  EXPECT_EQ(none.evaluations, 0);
+  EXPECT_DOUBLE_EQ(none.backlash_rad, 0.006);
+}
+
+// The expectation over the replay's initial state: replays = 1 is Predict itself; a robot
+// without backlash replays a walk the same from any initial posture within the encoder's step
+// to a fraction of it (the group RMS moves by less than the quantisation's 0.44 mrad).
+TEST(SysidTest, PredictMeanAveragesOverTheInitialPosture) {
+  TempDir dir("mean");
+  const record::Record rec = Simulate(
+      "controller: walk\nduration_s: 3\nnoise: default\ncommands:\n  - {t: 0.0, mode: stand}\n"
+      "  - {t: 1.0, mode: speed, vx: 0.1, vy: 0.0, vtheta: 0.0}\n",
+      sim::RobotVariation{}, dir.path / "walk.csv");
+  const Log walk{"walk", rec, false};
+  sim::RobotVariation other;
+  other.joint_offset_rad[Index(Joint::kLHipRoll)] = 0.01;
+  const FitOptions o;
+  const Residual one = Predict(walk, other, o);
+  const Residual m1 = PredictMean(walk, other, o, 1);
+  EXPECT_DOUBLE_EQ(m1.legs_rad, one.legs_rad);
+  EXPECT_DOUBLE_EQ(m1.fsr_kg, one.fsr_kg);
+  EXPECT_EQ(m1.rows, one.rows);
+  const Residual m4 = PredictMean(walk, other, o, 4);
+  const double quantisation = 2.0 * 3.14159265358979 / 4096.0 / std::sqrt(12.0);
+  EXPECT_NEAR(m4.legs_rad, one.legs_rad, quantisation);
+  EXPECT_GT(m4.fsr_kg, 0.0);
+  EXPECT_EQ(PredictMean(walk, other, o, 0).rows, 0);
 }
 
 TEST(SysidTest, VariationYamlReadsBackAsAProfile) {
