@@ -610,7 +610,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
                                 nullptr);
       }
       apply_all(servo, xs, &v);
-      // 1b. the dead band's profile on the smooth rows, then the others again with it held
+      // 1c. the dead band's profile on the smooth rows, then the others again with it held
       const auto backlash_at = std::find_if(servo.begin(), servo.end(), [](const Parameter& q) {
         return q.field == Field::kBacklash;
       });

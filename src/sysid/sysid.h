@@ -151,7 +151,7 @@ struct FitOptions {
   int min_static_windows = 8;
   StaticWindowOptions static_windows;
   StaticFitOptions static_fit;
-  /// Stage 1b, the dead band's profile (doc/sysid.md, run 5): after stage 1's polish, the legs'
+  /// Stage 1c, the dead band's profile (doc/sysid.md, run 5): after stage 1's polish, the legs'
   /// backlash is set by a scan of its range on the air logs' smooth rows (SmoothRowsStart: the
   /// chirp and the last hold, after the square waves) with every other parameter held: the cost
   /// in the backlash is rough on the square waves (where each step's stick-slip rest inside the
@@ -226,7 +226,7 @@ Residual PredictMean(const Log& log, const sim::RobotVariation& v, const FitOpti
 /// jumps (no square waves: no such segment).
 int SmoothRowsStart(const record::Record& rec, double jump_rad = 0.1, double settle_s = 0.5);
 
-/// Stage 1b's scan (FitOptions::backlash_*): the cost of the air logs' smooth rows along the
+/// Stage 1c's scan (FitOptions::backlash_*): the cost of the air logs' smooth rows along the
 /// backlash `p`, everything else at v's values.
 struct BacklashProfile {
   double backlash_rad = 0.0;        ///< ProfileMinimum of the fine points

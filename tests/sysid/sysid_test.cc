@@ -177,7 +177,7 @@ TEST(SysidTest, ProfileMinimumIsTheFittedParabolasVertex) {
   EXPECT_THROW(ProfileMinimum({0.0, 1.0, 2.0}, {1.0, 0.0}), std::invalid_argument);
 }
 
-// Stage 1b's scan on a 16 s air log (the square waves, the chirp) of a robot whose only
+// Stage 1c's scan on a 16 s air log (the square waves, the chirp) of a robot whose only
 // difference from the nominal is a 6 mrad dead band in every leg joint, with the default noise
 // (the 12-bit encoders): every other parameter exact, the smooth rows' cost is least within a
 // fine step (0.25 mrad) of the truth; from the nominal's 0 the coarse scan lands within a coarse
