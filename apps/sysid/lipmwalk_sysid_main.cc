@@ -1,5 +1,6 @@
 // lipmwalk-sysid LOG... --out DIR [--base fixed|free] [--heldout LOG]... [--iterations N]
-//                [--no-servo] [--no-offsets] [--no-static] [--polish N] [--quiet]
+//                [--no-servo] [--no-offsets] [--no-static] [--polish N] [--backlash-passes N]
+//                [--replays N] [--quiet]
 //
 // Fits the simulated robot's servo and variation parameters to cycle records (doc/record.md;
 // written by lipmwalk-lola --record or lipmwalk-sim --record) so that the simulator, driven by
@@ -13,7 +14,10 @@
 // --excite-floor) fit the offsets and the IMU tilt by the static solve (stage 0,
 // src/sysid/static_fit.h); --no-static fits them on the replays instead; --polish N (default 15,
 // 0: none) fits the directions the holds leave undetermined by N Levenberg-Marquardt iterations on
-// the replays of every log. --predict FILE fits
+// the replays of every log. --backlash-passes N (default 2, 0: none): stage 1c, the legs' backlash
+// from a scan of its range on the air records' chirp (sysid::ProfileBacklash). --replays N
+// (default 1): each held-out or --predict residual as the mean over N replays from initial
+// postures drawn within the encoder's step (sysid::PredictMean). --predict FILE fits
 // nothing: it prints each record's residual on the nominal robot and on the robot_variation FILE.
 //
 // Writes DIR/robot_variation.yaml (a scenario's `robot_variation` map), DIR/fit.json and
@@ -68,6 +72,14 @@ int main(int argc, char** argv) {
   app.add_option("--polish", options.polish_iterations,
                  "Levenberg-Marquardt iterations on the replays of every log (0: none)")
       ->transform(cli::Integer(0, 100000));
+  app.add_option("--backlash-passes", options.backlash_passes,
+                 "Stage 1c: scans of the backlash on the air records' chirp (0: none)")
+      ->transform(cli::Integer(0, 100));
+  int replays = 1;
+  app.add_option("--replays", replays,
+                 "Held-out and --predict residuals: mean over this many replays from initial "
+                 "postures within the encoder's step")
+      ->transform(cli::Integer(1, 1000));
   app.add_option("--predict", predict_path,
                  "Fit nothing: each record's residual on the nominal robot and on this "
                  "robot_variation file")
@@ -106,8 +118,8 @@ int main(int argc, char** argv) {
         for (const auto& [label, var] :
              {std::pair<const char*, const sim::RobotVariation*>{"nominal", nullptr},
               {"given", &v}}) {
-          const sysid::Residual r =
-              sysid::Predict(l, var != nullptr ? *var : sim::RobotVariation{}, options);
+          const sysid::Residual r = sysid::PredictMean(
+              l, var != nullptr ? *var : sim::RobotVariation{}, options, replays);
           std::printf(
               "%s, %s robot: cost %.4g, legs %.3f mrad (left %.3f, right %.3f), torso "
               "angles %.3f mrad, FSRs %.4f kg\n",
@@ -126,8 +138,8 @@ int main(int argc, char** argv) {
     const sysid::FitResult fit = sysid::Fit(logs, options);
     std::vector<std::pair<std::string, sysid::Residual>> predicted, nominal;
     for (const sysid::Log& l : heldout) {
-      predicted.emplace_back(l.name, sysid::Predict(l, fit.variation, options));
-      nominal.emplace_back(l.name, sysid::Predict(l, sim::RobotVariation{}, options));
+      predicted.emplace_back(l.name, sysid::PredictMean(l, fit.variation, options, replays));
+      nominal.emplace_back(l.name, sysid::PredictMean(l, sim::RobotVariation{}, options, replays));
     }
     std::filesystem::create_directories(out_dir);
     const std::filesystem::path dir(out_dir);
