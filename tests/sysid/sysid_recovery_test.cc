@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -79,7 +80,11 @@ TEST(SysidRecoveryTest, FitRecoversTheHiddenRobotAndPredictsAHeldOutWalk) {
 
   FitOptions o;
   o.log = [](const std::string& s) { std::printf("%s\n", s.c_str()); };
+  const std::clock_t cpu0 = std::clock();
   const FitResult fit = Fit({air, excite, floor}, o);
+  std::printf("fit: %.1f CPU seconds, %d replays\n",
+              static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC,
+              fit.stages.empty() ? 0 : fit.stages.back().evaluations);
   const sim::RobotVariation& v = fit.variation;
   std::printf("%s", FitMarkdown(fit, {}, {}).c_str());
 
@@ -133,14 +138,28 @@ TEST(SysidRecoveryTest, FitRecoversTheHiddenRobotAndPredictsAHeldOutWalk) {
     EXPECT_NEAR(x_fit[i], x_true[i], tolerance) << params[static_cast<std::size_t>(i)].name;
   }
   // the held-out walk, which the fit never saw: predicted clearly better by the fitted simulator,
-  // at most half the default simulator's error in every group
-  const Residual nominal = Predict(heldout, sim::RobotVariation{}, o);
-  const Residual fitted = Predict(heldout, v, o);
-  std::printf(
-      "held-out walk: legs %.3f -> %.3f mrad, torso angles %.3f -> %.3f mrad, FSRs %.3f "
-      "-> %.3f kg\n",
-      1e3 * nominal.legs_rad, 1e3 * fitted.legs_rad, 1e3 * nominal.torso_angles_rad,
-      1e3 * fitted.torso_angles_rad, nominal.fsr_kg, fitted.fsr_kg);
+  // at most half the default simulator's error in every group. As an expectation over the
+  // replay's initial posture, which the record gives only to the encoder's step (PredictMean, 16
+  // replays): with backlash, one replay's contacts switch a cycle earlier or later for an initial
+  // difference of a fraction of a milliradian, and the true robot's own single replays scatter
+  // from 0.21 to 0.40 kg in the FSRs (doc/sysid.md, run 5); the target is unchanged
+  constexpr int kReplays = 16;
+  const Residual nominal = PredictMean(heldout, sim::RobotVariation{}, o, kReplays);
+  const Residual fitted = PredictMean(heldout, v, o, kReplays);
+  const Residual own = PredictMean(heldout, hidden, o, kReplays);
+  const Residual nominal1 = Predict(heldout, sim::RobotVariation{}, o);
+  const Residual fitted1 = Predict(heldout, v, o);
+  const auto line = [](const char* what, const Residual& n, const Residual& f) {
+    std::printf(
+        "held-out walk, %s: legs %.3f -> %.3f mrad (%.2fx), torso angles %.3f -> %.3f mrad "
+        "(%.2fx), FSRs %.3f -> %.3f kg (%.2fx)\n",
+        what, 1e3 * n.legs_rad, 1e3 * f.legs_rad, f.legs_rad / n.legs_rad, 1e3 * n.torso_angles_rad,
+        1e3 * f.torso_angles_rad, f.torso_angles_rad / n.torso_angles_rad, n.fsr_kg, f.fsr_kg,
+        f.fsr_kg / n.fsr_kg);
+  };
+  line("one replay", nominal1, fitted1);
+  line("mean of 16 replays", nominal, fitted);
+  line("the hidden robot's own, mean of 16", nominal, own);
   EXPECT_LT(fitted.legs_rad, 0.5 * nominal.legs_rad);
   EXPECT_LT(fitted.torso_angles_rad, 0.5 * nominal.torso_angles_rad);
   EXPECT_LT(fitted.fsr_kg, 0.5 * nominal.fsr_kg);
