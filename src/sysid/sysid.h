@@ -30,7 +30,8 @@
 //      (forward differences of 1 % of each range, a weak prior of one range around the nominal
 //      value) at each delay of a profile that walks from the nominal servo's best delay downhill in
 //      both directions (a slow servo looks like a delay, so the servo must be fitted at each
-//      delay);
+//      delay); then (1c) the backlash by a scan of its range on the air logs' chirp, the others
+//      refitted with it held (FitOptions::backlash_passes, ProfileBacklash);
 //   2. every log, fixed and free base: the leg joints' encoder offsets and the IMU's mount tilt by
 //      Levenberg-Marquardt with a Gaussian prior (offset_prior_std), the servo
 //      parameters and the delay held at stage 1's values. A fixed-base log contributes its joint
