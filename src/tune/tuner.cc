@@ -14,12 +14,16 @@ namespace {
 
 // A (position, scenario) run as a self-contained eval::RunSpec for the executors (src/exec): the
 // scenario's text with `params` replaced by what MakeRunScenario merges (its own params, then
-// base_params, then the particle). Named by a hash of that text: the same run in another
-// generation, or after a restart, is the same job and is not repeated.
+// base_params, then the particle) and `seed` by the noise seed of --seeds (WithNoiseSeeds). Named
+// by a hash of that text: the same run in another generation, or after a restart, is the same job
+// and is not repeated.
 eval::RunSpec MakeRunSpec(const TuneSpec& spec, int scenario, const Eigen::VectorXd& x) {
   const TuneScenario& s = spec.scenarios.at(static_cast<std::size_t>(scenario));
   YAML::Node root = YAML::Load(s.text);
-  root["params"] = MakeRunScenario(spec, scenario, x).params;
+  const sim::Scenario run_scenario = MakeRunScenario(spec, scenario, x);
+  root["params"] = run_scenario.params;
+  // the noise seed of --seeds K (WithNoiseSeeds), as MakeRunScenario's runs in the threads have it
+  if (s.noise_seed >= 0) root["seed"] = s.noise_seed;
   YAML::Emitter out;
   out << root;
   eval::RunSpec run;

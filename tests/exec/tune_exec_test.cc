@@ -73,5 +73,35 @@ GTEST_TEST(TuneExecTest, AGenerationThroughGnuParallelEqualsTheThreadsAndResumes
   InstallExecutor(ExecOptions{});
 }
 
+// --seeds K through an executor: each seed's run is its own job with its own seed (on main
+// 781481a the job text kept the scenario's seed, so the K copies were one job on one seed and the
+// rating differed from the threads')
+GTEST_TEST(TuneExecTest, NoiseSeedsThroughAnExecutorAreTheirOwnRunsAsInTheThreads) {
+  const tune::testing::TempDir d("tune_exec_seeds");
+  tune::testing::WriteText(d.path / "short.yaml", tune::testing::kShortScenario);
+  tune::testing::WriteText(d.path / "spec.yaml", kSpec);
+  const tune::TuneSpec spec =
+      tune::WithNoiseSeeds(tune::LoadTuneSpec((d.path / "spec.yaml").string()), 2);
+  ASSERT_EQ(spec.scenarios.size(), 2u);
+  const std::vector<Eigen::VectorXd> xs = {Eigen::Vector2d(0.262, 0.05)};
+  const std::vector<tune::Evaluation> threads = tune::EvaluateGeneration(spec, xs, 2);
+  ASSERT_TRUE(threads[0].valid);
+  // the two seeds measure different errors: not vacuous
+  EXPECT_NE(threads[0].ratings[0].com_error_y_mm, threads[0].ratings[1].com_error_y_mm);
+
+  ExecOptions o;
+  o.executor = "local";
+  o.jobs_dir = (d.path / "jobs").string();
+  InstallExecutor(o);
+  const std::vector<tune::Evaluation> via_files = tune::EvaluateGeneration(spec, xs, 2);
+  InstallExecutor(ExecOptions{});
+  ExpectSameEvaluations(via_files, threads);
+  int jobs = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(o.jobs_dir) / "jobs")) {
+    jobs += e.path().extension() == ".job" ? 1 : 0;
+  }
+  EXPECT_EQ(jobs, 2);  // one per seed
+}
+
 }  // namespace
 }  // namespace lipmwalk::exec
