@@ -20,6 +20,8 @@
 // game half's scenario) is read and checked before DIR is created.
 // Exit status: 0 done, 1 a run, a plot or a video failed, 2 bad arguments. Command line:
 // src/cli/cli.h (--help, --version, --opt=value).
+#include <unistd.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -27,6 +29,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,6 +42,7 @@
 #include "eval/report.h"
 #include "eval/sensitivity.h"
 #include "exec/exec_cli11.h"
+#include "exec/progress.h"
 #include "sim/engine_controller.h"
 #include "sim/robot_variation.h"
 #include "sim/scenario.h"
@@ -86,13 +90,15 @@ int RunPlots(const std::string& out_dir, const std::vector<std::string>& expecte
 }
 
 int RunSensitivityMode(const ev::ProtocolOptions& options, const std::string& out_dir,
-                       ev::ReportContext* ctx, TimePoint start, const Log& log) {
+                       ev::ReportContext* ctx, TimePoint start, const Log& log,
+                       const std::function<void()>& finish) {
   try {
     const std::vector<ev::SensitivityCase> cases = ev::SensitivityCases();
     fs::create_directories(out_dir);
     std::fprintf(stderr, "lipmwalk-eval: sensitivity, %zu cases, %d seed(s), %d worker(s)\n",
                  cases.size(), options.seeds, options.workers);
     const std::vector<ev::SensitivityRow> rows = ev::RunSensitivity(cases, options, log);
+    finish();
     ctx->total_wall_s = Since(start);
     const fs::path dir(out_dir);
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatSensitivityJson(rows, *ctx));
@@ -103,6 +109,7 @@ int RunSensitivityMode(const ev::ProtocolOptions& options, const std::string& ou
     std::printf("lipmwalk-eval: sensitivity, %zu cases, %d runs in %.1f s\n", rows.size(), runs,
                 ctx->total_wall_s);
   } catch (const std::exception& e) {
+    finish();
     std::fprintf(stderr, "lipmwalk-eval: %s\n", e.what());
     return 1;
   }
@@ -113,7 +120,7 @@ int RunSensitivityMode(const ev::ProtocolOptions& options, const std::string& ou
 
 int RunPopulationMode(const ev::ProtocolOptions& options, int random_robots, bool game_half,
                       const std::string& out_dir, ev::ReportContext* ctx, TimePoint start,
-                      const Log& log) {
+                      const Log& log, const std::function<void()>& finish) {
   ev::PopulationResult pop;
   try {
     // the profiles are read (and checked) before anything is written
@@ -127,6 +134,7 @@ int RunPopulationMode(const ev::ProtocolOptions& options, int random_robots, boo
       const std::string scenario = SourceDir() + "/scenarios/game_half.yaml";
       pop.game_half = ev::RunGameHalves(scenario, robots, options.workers, log);
     }
+    finish();
     const fs::path dir(out_dir);
     for (std::size_t i = 0; i < pop.robots.size(); ++i) {
       const fs::path rdir = dir / "robots" / ev::RobotSlug(pop.robots[i].name);
@@ -147,6 +155,7 @@ int RunPopulationMode(const ev::ProtocolOptions& options, int random_robots, boo
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatPopulationMetricsJson(pop, *ctx));
     ev::WriteTextFile((dir / "report.md").string(), ev::FormatPopulationReport(pop, *ctx));
   } catch (const std::exception& e) {
+    finish();
     std::fprintf(stderr, "lipmwalk-eval: %s\n", e.what());
     return 1;
   }
@@ -267,16 +276,31 @@ int main(int argc, char** argv) {
   ctx.git_commit = ev::GitCommit(SourceDir());
   ctx.cpu_model = ev::CpuModel();
   ctx.nproc = static_cast<int>(std::thread::hardware_concurrency());
-  const auto log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
-  if (sensitivity) return RunSensitivityMode(options, out_dir, &ctx, start, log);
-  if (robots >= 0) return RunPopulationMode(options, robots, game_half, out_dir, &ctx, start, log);
+  // one progress line on stderr over every run, whatever the executor (src/exec/progress.h): in
+  // place on a terminal, every 10 % or 30 s in a log; the rounds' lines go between
+  lipmwalk::exec::ProgressLine progress(std::cerr, ::isatty(STDERR_FILENO) != 0, "lipmwalk-eval",
+                                        lipmwalk::exec::SteadySeconds);
+  lipmwalk::exec::InstallProgress(&progress, true);
+  struct Uninstall {
+    lipmwalk::exec::ProgressLine* line;
+    ~Uninstall() {
+      line->Finish();
+      lipmwalk::exec::InstallProgress(nullptr, false);
+    }
+  } uninstall{&progress};
+  const auto log = [&progress](const std::string& line) { progress.Log("  " + line); };
+  const auto finish = [&progress] { progress.Finish(); };
+  if (sensitivity) return RunSensitivityMode(options, out_dir, &ctx, start, log, finish);
+  if (robots >= 0) {
+    return RunPopulationMode(options, robots, game_half, out_dir, &ctx, start, log, finish);
+  }
   ev::EvalResult result;
   try {
     fs::create_directories(out_dir);
     std::fprintf(stderr, "lipmwalk-eval: %s protocol, %d seed(s), %d worker(s)\n",
                  quick ? "quick" : "full", options.seeds, options.workers);
-    result = ev::RunProtocol(
-        options, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
+    result = ev::RunProtocol(options, log);
+    progress.Finish();
     const fs::path dir(out_dir);
     ev::WriteSeries(result, out_dir);
     ev::WriteTextFile((dir / "params.yaml").string(), result.params_yaml);
@@ -288,7 +312,7 @@ int main(int argc, char** argv) {
     if (render) {
       for (const ev::VideoSpec& v : result.videos) {
         const std::string file = "video_" + v.name + ".mp4";
-        std::fprintf(stderr, "  video %s\n", file.c_str());
+        log("video " + file);
         ev::RenderVideo(v, (dir / file).string());
         ctx.videos.push_back(file);
       }
@@ -305,6 +329,7 @@ int main(int argc, char** argv) {
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatMetricsJson(result, ctx));
     ev::WriteTextFile((dir / "report.md").string(), ev::FormatReport(result, ctx));
   } catch (const std::exception& e) {
+    progress.Finish();
     std::fprintf(stderr, "lipmwalk-eval: %s\n", e.what());
     return 1;
   }

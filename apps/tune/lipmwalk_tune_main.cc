@@ -5,21 +5,27 @@
 // the spec format: src/tune/spec.h, the rating: src/tune/objective.h) and writes
 // DIR/evaluations.csv, DIR/best.yaml and DIR/report.md (src/tune/output.h). --seed, --particles
 // and --iterations override the spec's pso settings. Progress goes to stderr, one line per
-// iteration. --seeds K rates every scenario on K noise seeds (their mean). The study's state is
-// DIR/journal.txt, written after every generation with best.yaml (src/tune/study.h): after an
-// interruption (SIGINT, SIGTERM) `--resume` continues it and ends with exactly the result of an
-// uninterrupted run; without --resume DIR must be new or empty. Exit status: 0 done, 1 the spec,
-// the folder or a run failed, 2 bad arguments, 130 interrupted (the generations done are kept).
-// Command line: src/cli/cli.h (--help, --version, --opt=value).
+// iteration, and one progress line (src/exec/progress.h: done / total runs, the best rating so far,
+// the ETA; in place on a terminal, every 10 % or 30 s in a log). --seeds K rates every scenario on
+// K noise seeds (their mean). The study's state is DIR/journal.txt, written after every generation
+// with best.yaml (src/tune/study.h): after an interruption (SIGINT, SIGTERM) `--resume` continues
+// it and ends with exactly the result of an uninterrupted run; without --resume DIR must be new or
+// empty. Exit status: 0 done, 1 the spec, the folder or a run failed, 2 bad arguments, 130
+// interrupted (the generations done are kept). Command line: src/cli/cli.h (--help, --version,
+// --opt=value).
+#include <unistd.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <iostream>
 #include <limits>
 #include <string>
 
 #include "cli/cli.h"
 #include "exec/exec_cli11.h"
+#include "exec/progress.h"
 #include "tune/output.h"
 #include "tune/parallel_for.h"
 #include "tune/spec.h"
@@ -99,12 +105,30 @@ int main(int argc, char** argv) {
                  "lipmwalk-tune: %zu parameters, %zu scenarios, %d x %d evaluations, %d threads\n",
                  spec.parameters.size(), spec.scenarios.size(), spec.pso.particles,
                  spec.pso.iterations, threads);
+    // every run of the study: particles x iterations x scenarios (tuner.h reports each once)
+    lipmwalk::exec::ProgressLine progress(std::cerr, ::isatty(STDERR_FILENO) != 0, "lipmwalk-tune",
+                                          lipmwalk::exec::SteadySeconds);
+    progress.SetTotal(static_cast<std::int64_t>(spec.pso.particles) * spec.pso.iterations *
+                          static_cast<std::int64_t>(spec.scenarios.size()),
+                      false);
+    lipmwalk::exec::InstallProgress(&progress, false);
+    struct Uninstall {
+      lipmwalk::exec::ProgressLine* line;
+      ~Uninstall() {
+        line->Finish();
+        lipmwalk::exec::InstallProgress(nullptr, false);
+      }
+    } uninstall{&progress};
     tn::TuneOptions options;
     options.threads = threads;
     options.on_generation = [&](int it, const tn::TuneResult& r) {
       const double s = std::chrono::duration<double>(Clock::now() - start).count();
-      std::fprintf(stderr, "iteration %d/%d: best %.4f (%.0f s)\n", it + 1, spec.pso.iterations,
-                   r.pso.best_value_per_iteration.back(), s);
+      const double best = r.pso.best_value_per_iteration.back();
+      char line[128];
+      std::snprintf(line, sizeof line, "iteration %d/%d: best %.4f (%.0f s)", it + 1,
+                    spec.pso.iterations, best, s);
+      progress.SetBest(best);
+      progress.Log(line);
     };
     options.stop_requested = [] { return g_stop != 0; };
     tn::RunInfo info;
@@ -113,10 +137,12 @@ int main(int argc, char** argv) {
     info.threads = threads;
     try {
       const tn::TuneResult result = tn::RunStudy(spec, out_dir, resume, options, info);
+      progress.Finish();
       std::printf("best objective %.4f (start %.4f) after %zu evaluations: %s/best.yaml\n",
                   result.best().value, result.start().value, result.evaluations.size(),
                   out_dir.c_str());
     } catch (const tn::TuneInterrupted& e) {
+      progress.Finish();
       std::fprintf(stderr,
                    "lipmwalk-tune: interrupted after %d of %d generations (journal and best.yaml "
                    "in %s); continue with --resume\n",

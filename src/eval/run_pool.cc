@@ -48,7 +48,35 @@ RunAllExecutor& InstalledExecutor() {
   static RunAllExecutor executor;
   return executor;
 }
+std::mutex observer_mutex;
+RunObserver& InstalledObserver() {
+  static RunObserver observer;
+  return observer;
+}
+
+void NotifyRunsPlanned(int n) {
+  std::function<void(int)> planned;
+  {
+    const std::lock_guard<std::mutex> lock(observer_mutex);
+    planned = InstalledObserver().planned;
+  }
+  if (planned && n > 0) planned(n);
+}
 }  // namespace
+
+void SetRunObserver(RunObserver observer) {
+  const std::lock_guard<std::mutex> lock(observer_mutex);
+  InstalledObserver() = std::move(observer);
+}
+
+void NotifyRunsDone(int n, bool ran) {
+  std::function<void(int, bool)> done;
+  {
+    const std::lock_guard<std::mutex> lock(observer_mutex);
+    done = InstalledObserver().done;
+  }
+  if (done && n > 0) done(n, ran);
+}
 
 void SetRunAllExecutor(RunAllExecutor executor) {
   const std::lock_guard<std::mutex> lock(executor_mutex);
@@ -67,6 +95,7 @@ std::vector<RunOutcome> RunAll(const std::vector<RunSpec>& specs, int workers) {
     const std::lock_guard<std::mutex> lock(executor_mutex);
     executor = InstalledExecutor();
   }
+  NotifyRunsPlanned(static_cast<int>(specs.size()));
   if (!executor) return RunAllInProcess(specs, workers);
   std::vector<RunOutcome> outcomes = executor(specs, workers);
   if (outcomes.size() != specs.size()) {
@@ -87,6 +116,7 @@ std::vector<RunOutcome> RunAllInProcess(const std::vector<RunSpec>& specs, int w
     for (std::size_t i = next++; i < specs.size() && !failed; i = next++) {
       try {
         outcomes[i] = RunOne(specs[i]);
+        NotifyRunsDone(1, true);
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!failed) error = "run " + specs[i].name + ": " + e.what();

@@ -58,6 +58,19 @@ void SetRunAllExecutor(RunAllExecutor executor);
 /// True while an executor is installed (callers that have a faster in-process path ask).
 bool HasRunAllExecutor();
 
+/// Observes the simulated runs of the process, for a progress line (src/exec/progress.h):
+/// `planned(n)` when RunAll is handed n runs; `done(n, ran)` as runs finish (ran = false: counted
+/// without running here, e.g. a result found in a jobs folder). RunAllInProcess reports each run;
+/// an installed executor (src/exec) and the tuner's own threads (src/tune) report theirs through
+/// NotifyRunsDone. Either function may be empty. Set it before runs start.
+struct RunObserver {
+  std::function<void(int n)> planned;
+  std::function<void(int n, bool ran)> done;
+};
+void SetRunObserver(RunObserver observer);
+/// Tell the installed observer (if any) that n runs finished (ran: they ran here).
+void NotifyRunsDone(int n, bool ran);
+
 /// Calls fn(0) .. fn(n - 1), at most `workers` (>= 1) at a time, each index once, on worker
 /// threads (the calling thread is one). After all stopped, rethrows the first exception.
 void ForEachInParallel(int n, int workers, const std::function<void(int)>& fn);

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -44,7 +45,8 @@ void CheckNames(const std::vector<eval::RunSpec>& specs) {
   }
 }
 
-// Writes every job file; returns the absolute paths of those without a complete result.
+// Writes every job file; returns the absolute paths of those without a complete result. The
+// complete ones are reported to the progress as done without running.
 std::vector<std::string> PrepareJobs(const std::string& dir,
                                      const std::vector<eval::RunSpec>& specs) {
   CheckNames(specs);
@@ -55,8 +57,35 @@ std::vector<std::string> PrepareJobs(const std::string& dir,
     const std::string job = Absolute(WriteJob(dir, s));
     if (!IsComplete(job)) pending.push_back(job);
   }
+  eval::NotifyRunsDone(static_cast<int>(specs.size() - pending.size()), false);
   return pending;
 }
+
+// Counts the result files of `pending` that exist (a result is renamed into place whole) and
+// reports the new ones to the progress. Called from RunProcess's poll, and once at the end.
+class ResultCounter {
+ public:
+  explicit ResultCounter(const std::vector<std::string>& pending) {
+    results_.reserve(pending.size());
+    for (const std::string& job : pending) results_.push_back(ResultPathForJob(job));
+    seen_.assign(results_.size(), false);
+  }
+  void operator()() {
+    int found = 0;
+    std::error_code ec;
+    for (std::size_t i = 0; i < results_.size(); ++i) {
+      if (!seen_[i] && fs::exists(results_[i], ec)) {
+        seen_[i] = true;
+        ++found;
+      }
+    }
+    eval::NotifyRunsDone(found, true);
+  }
+
+ private:
+  std::vector<std::string> results_;
+  std::vector<bool> seen_;
+};
 
 std::vector<eval::RunOutcome> Collect(const std::string& dir,
                                       const std::vector<eval::RunSpec>& specs) {
@@ -83,6 +112,7 @@ class LocalFileExecutor : public Executor {
     eval::ForEachInParallel(static_cast<int>(pending.size()), workers, [&](int i) {
       try {
         RunJobFile(pending[static_cast<std::size_t>(i)]);
+        eval::NotifyRunsDone(1, true);
       } catch (const std::exception&) {
         // its .error file says why; Collect names the first failed run
       }
@@ -120,7 +150,9 @@ class ParallelExecutor : public Executor {
         argv.insert(argv.end(), {"--sshloginfile", Absolute(o_.sshloginfile)});
       }
       argv.insert(argv.end(), {WorkerPath(o_), "{}", "::::", list});
-      const int rc = RunProcess(argv, base + ".log", o_.wait_timeout_s);
+      ResultCounter count(pending);
+      const int rc = RunProcess(argv, base + ".log", o_.wait_timeout_s, std::ref(count));
+      count();
       if (rc < 0) throw std::runtime_error("executor parallel: cannot start GNU parallel");
       // rc > 0: some jobs failed; Collect names the first and its message
     }
@@ -153,6 +185,7 @@ class SlurmExecutor : public Executor {
                         WorkerPath(o_) + "\"\n");
     fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec,
                     fs::perm_options::replace);
+    ResultCounter count(pending);
     for (std::size_t from = 0, chunk = 0; from < pending.size();
          from += kMaxArrayTasks * k, ++chunk) {
       const std::size_t to = std::min(pending.size(), from + kMaxArrayTasks * k);
@@ -170,7 +203,8 @@ class SlurmExecutor : public Executor {
       if (!o_.slurm_time.empty()) argv.push_back("--time=" + o_.slurm_time);
       argv.insert(argv.end(), {script, list});
       const std::string log = base + ".sbatch.log";
-      const int rc = RunProcess(argv, log, o_.wait_timeout_s);
+      const int rc = RunProcess(argv, log, o_.wait_timeout_s, std::ref(count));
+      count();
       if (rc < 0) throw std::runtime_error("executor slurm: cannot start sbatch");
       if (rc >= 128) {
         // sbatch killed (the wait timed out): cancel its array, it must not run on unobserved
@@ -253,7 +287,8 @@ std::string WorkerPath(const ExecOptions& o) {
   return "lipmwalk-job";
 }
 
-int RunProcess(const std::vector<std::string>& argv, const std::string& log, double timeout_s) {
+int RunProcess(const std::vector<std::string>& argv, const std::string& log, double timeout_s,
+               const std::function<void()>& poll) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -274,17 +309,22 @@ int RunProcess(const std::vector<std::string>& argv, const std::string& log, dou
   posix_spawnattr_destroy(&attr);
   if (err != 0) return -1;
   const auto start = std::chrono::steady_clock::now();
+  auto polled = start;
   bool terminated = false;
   for (;;) {
     int status = 0;
-    const pid_t r = ::waitpid(pid, &status, timeout_s > 0.0 ? WNOHANG : 0);
+    const pid_t r = ::waitpid(pid, &status, timeout_s > 0.0 || poll ? WNOHANG : 0);
     if (r == pid) {
       if (WIFEXITED(status)) return WEXITSTATUS(status) == 127 ? -1 : WEXITSTATUS(status);
       return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
     }
     if (r < 0 && errno != EINTR) return -1;
-    const double waited =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto now = std::chrono::steady_clock::now();
+    if (poll && now - polled >= std::chrono::seconds(1)) {
+      poll();
+      polled = now;
+    }
+    const double waited = std::chrono::duration<double>(now - start).count();
     if (timeout_s > 0.0 && waited > timeout_s) {
       ::kill(-pid, terminated ? SIGKILL : SIGTERM);
       if (terminated) {

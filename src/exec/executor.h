@@ -10,8 +10,12 @@
 //             time limit and CPUs per task from the options.
 // Every kind returns the outcomes in the order of the specs, and the same outcomes: a run depends
 // only on its spec (its own simulator and seed), and results are exact (job_file.h).
+// Every kind reports its finished runs to eval::NotifyRunsDone (the progress line, progress.h):
+// the threads as each run ends, GNU parallel and Slurm by the result files that appear (counted
+// once a second while the child runs), and the runs whose result was there already as not run.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,8 +65,10 @@ void InstallExecutor(const ExecOptions& options);
 std::string WorkerPath(const ExecOptions& options);
 
 /// Runs argv[0] (searched on PATH) with argv, stdout and stderr to `log` (appended; empty:
-/// inherited); kills it (SIGTERM, then SIGKILL) after timeout_s > 0.
+/// inherited); kills it (SIGTERM, then SIGKILL) after timeout_s > 0. `poll` (if set) is called
+/// about once a second while it runs (the executors count the result files for the progress).
 /// @returns its exit status, 128 + signal if it was killed, -1 if it could not be started
-int RunProcess(const std::vector<std::string>& argv, const std::string& log, double timeout_s);
+int RunProcess(const std::vector<std::string>& argv, const std::string& log, double timeout_s,
+               const std::function<void()>& poll = {});
 
 }  // namespace lipmwalk::exec

@@ -55,7 +55,10 @@ std::vector<Evaluation> EvaluateGeneration(const TuneSpec& spec,
   // runs: one job per (valid position, scenario), each writing its own slot
   std::vector<std::pair<int, int>> jobs;
   for (int i = 0; i < n_x; ++i) {
-    if (!problems[i].empty()) continue;
+    if (!problems[i].empty()) {
+      eval::NotifyRunsDone(n_s, false);  // the progress counts its runs as done, none ran
+      continue;
+    }
     for (int s = 0; s < n_s; ++s) jobs.emplace_back(i, s);
   }
   std::vector<std::vector<ScenarioRating>> ratings(
@@ -73,6 +76,7 @@ std::vector<Evaluation> EvaluateGeneration(const TuneSpec& spec,
       if (k == unique.size()) unique.push_back(specs[j]);
       slot[j] = k;
     }
+    eval::NotifyRunsDone(static_cast<int>(specs.size() - unique.size()), false);
     const std::vector<eval::RunOutcome> outcomes = eval::RunAll(unique, threads);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       const auto [i, s] = jobs[j];
@@ -82,6 +86,7 @@ std::vector<Evaluation> EvaluateGeneration(const TuneSpec& spec,
     ParallelFor(static_cast<int>(jobs.size()), threads, [&](int j) {
       const auto [i, s] = jobs[static_cast<std::size_t>(j)];
       ratings[i][s] = RunAndRate(spec, s, xs[i]);
+      eval::NotifyRunsDone(1, true);
     });
   }
   std::vector<Evaluation> out;
@@ -111,6 +116,7 @@ TuneResult RunTune(const TuneSpec& spec, const TuneOptions& options) {
             "not this study's");
       }
       generation = done.evaluations;
+      eval::NotifyRunsDone(static_cast<int>(xs.size() * spec.scenarios.size()), false);
     } else {
       generation = EvaluateGeneration(spec, xs, options.threads);
       if (options.on_rated) options.on_rated(it, xs, generation);

@@ -1,6 +1,11 @@
 // The tuning run: the swarm of pso.h over the spec's search box, each position rated by
 // objective.h on all of the spec's scenarios, a generation's runs spread over threads.
 //
+// Every run of the study is reported once to eval::NotifyRunsDone (the progress line,
+// src/exec/progress.h): as it finishes, or as not run for a rejected set, a position that
+// coincides with another in the generation, and a generation replayed from a journal, so that a
+// study reports particles x iterations x scenarios runs in all.
+//
 // Deterministic: the swarm draws its random numbers on the calling thread, and each run depends
 // only on its scenario (with its own noise seed) and the position, so the evaluations are the same
 // for a given seed whatever the thread count or the scheduling.

@@ -3,6 +3,7 @@
 # Slurm that the test starts when it can (label sim).
 lipmwalk_add_test(NAME job_file_test SOURCES job_file_test.cc LIBS lipmwalk_exec)
 lipmwalk_add_test(NAME exec_options_test SOURCES exec_options_test.cc LIBS lipmwalk_exec)
+lipmwalk_add_test(NAME progress_test SOURCES progress_test.cc LIBS lipmwalk_exec LABELS unit)
 # CLI11 is header only (Debian libcli11-dev); the test is built where it is installed
 if(EXISTS /usr/include/CLI/CLI.hpp)
   lipmwalk_add_test(NAME exec_cli11_test SOURCES exec_cli11_test.cc LIBS lipmwalk_exec)

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -102,6 +104,48 @@ GTEST_TEST(ExecutorTest, AFinishedJobIsNotRerun) {
   }
   EXPECT_EQ(fs::last_write_time(ResultPath(dir, "a")), written);
   fs::remove_all(dir);
+}
+
+// A counter in place of the progress line (progress.h installs itself the same way).
+struct RunCounter {
+  RunCounter() {
+    eval::RunObserver o;
+    o.planned = [this](int n) { planned += n; };
+    o.done = [this](int n, bool ran) { (ran ? ran_ : skipped) += n; };
+    eval::SetRunObserver(o);
+  }
+  ~RunCounter() { eval::SetRunObserver({}); }
+  std::atomic<int> planned{0}, ran_{0}, skipped{0};
+};
+
+GTEST_TEST(ExecutorTest, EveryExecutorReportsItsRunsToTheProgressOnce) {
+  std::vector<eval::RunSpec> specs = Study();
+  specs.resize(3);
+  {
+    const RunCounter count;  // the thread pool through RunAll
+    eval::RunAll(specs, 2);
+    EXPECT_EQ(count.planned, 3);
+    EXPECT_EQ(count.ran_, 3);
+    EXPECT_EQ(count.skipped, 0);
+  }
+  for (const std::string kind : {"local", "parallel"}) {
+    SCOPED_TRACE(kind);
+    const std::string dir = TempDir("exec_progress");
+    const std::unique_ptr<Executor> executor = MakeExecutor(Options(kind, dir));
+    {
+      const RunCounter count;
+      executor->Run(specs, 2);
+      EXPECT_EQ(count.ran_, 3);  // GNU parallel: the result files that appeared
+      EXPECT_EQ(count.skipped, 0);
+    }
+    {
+      const RunCounter count;  // again: every result is there, nothing runs
+      executor->Run(specs, 2);
+      EXPECT_EQ(count.ran_, 0);
+      EXPECT_EQ(count.skipped, 3);
+    }
+    fs::remove_all(dir);
+  }
 }
 
 GTEST_TEST(ExecutorTest, AFailedRunIsNamedWithItsMessageAndTheOthersFinish) {

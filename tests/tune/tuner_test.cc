@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "config/params_yaml.h"
+#include "eval/run_pool.h"
 #include "test_files.h"
 #include "tune/output.h"
 #include "tune/study.h"
@@ -218,6 +220,42 @@ GTEST_TEST(TunerTest, SeedsAverageTheRatingOverNoiseSeeds) {
   EXPECT_NE(ea.com_error_y, eb.com_error_y);  // the seeds differ
   EXPECT_EQ(ea.com_error_y, EvaluateParameterSet(spec, x).com_error_y);
   EXPECT_NEAR(both.value, 0.5 * (ea.value + eb.value), 1e-12 * std::abs(both.value));
+}
+
+GTEST_TEST(TunerTest, EveryRunOfAStudyIsReportedOnceToTheProgress) {
+  const SpecDir d;
+  TuneSpec spec = LoadTuneSpec(d.Spec());
+  spec.pso.iterations = 2;
+  std::atomic<int> ran{0}, skipped{0};
+  eval::RunObserver o;
+  o.done = [&](int n, bool r) { (r ? ran : skipped) += n; };
+  eval::SetRunObserver(o);
+  TuneOptions options;
+  options.threads = 2;
+  std::vector<GenerationRecord> journal;
+  options.on_rated = [&](int, const std::vector<Eigen::VectorXd>& xs,
+                         const std::vector<Evaluation>& e) {
+    journal.push_back({xs, e});
+  };
+  RunTune(spec, options);
+  // particles x iterations x scenarios
+  EXPECT_EQ(ran + skipped, 2 * 2 * 1);
+  EXPECT_EQ(ran, 4);
+  // resumed from the first generation: it is reported as done, not run
+  ran = 0;
+  skipped = 0;
+  options.replay = {journal.front()};
+  options.on_rated = {};
+  RunTune(spec, options);
+  EXPECT_EQ(ran, 2);
+  EXPECT_EQ(skipped, 2);
+  // a set the engine rejects (a negative pendulum height): its run counts as done, but not run
+  ran = 0;
+  skipped = 0;
+  EvaluateGeneration(spec, {Eigen::Vector2d(0.262, 0.05), Eigen::Vector2d(-1.0, 0.05)}, 1);
+  EXPECT_EQ(ran, 1);
+  EXPECT_EQ(skipped, 1);
+  eval::SetRunObserver({});
 }
 
 }  // namespace
