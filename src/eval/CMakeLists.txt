@@ -4,6 +4,7 @@
 add_library(lipmwalk_eval STATIC
   balance_protocol.cc
   bootstrap.cc
+  seed_stats.cc
   experiment.cc
   impulse_search.cc
   odometry_error.cc

@@ -54,10 +54,14 @@ RampPoint RampPointOf(Direction d, const std::vector<const RunOutcome*>& outcome
     ++p.seeds;
     if (o->result.fell) {
       ++p.falls;
+      p.measured_per_seed.push_back(std::numeric_limits<double>::quiet_NaN());
+      p.com_error_per_seed.push_back(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
     speeds.push_back(AlongDirection(d, o->result.window.gt_mean_velocity));
     errors.push_back(o->result.window.com_error_y_mm_mean);
+    p.measured_per_seed.push_back(speeds.back());
+    p.com_error_per_seed.push_back(errors.back());
   }
   if (!speeds.empty()) {
     p.measured_mean = Mean(speeds);

@@ -130,9 +130,11 @@ class PushExperiment : public Experiment {
   }
   void Take(const std::vector<const RunOutcome*>& outcomes) override {
     ImpulseTrial trial;
+    std::vector<bool> fell;
     for (const RunOutcome* o : outcomes) {
       ++trial.seeds;
       if (o->result.fell) ++trial.falls;
+      fell.push_back(o->result.fell);
       if (std::isfinite(o->sampled_pose.theta)) {
         result_->heading_at_push_max_deg = std::max(result_->heading_at_push_max_deg,
                                                     std::abs(o->sampled_pose.theta) * 180.0 / kPi);
@@ -144,6 +146,7 @@ class PushExperiment : public Experiment {
       push_times_.push_back(t.empty() ? PushTime() : t.front());
     }
     result_->search.Add(trial);
+    result_->trial_fell_per_seed.push_back(std::move(fell));
   }
   RunSpec Spec(double J, std::uint64_t seed) const {
     const std::string name =
@@ -176,11 +179,15 @@ void TakeCourse(const std::vector<const RunOutcome*>& outcomes, CourseResult* co
     ++course->runs;
     if (o->result.fell) {
       ++course->falls;
+      course->position_pct_per_seed.push_back(std::numeric_limits<double>::quiet_NaN());
+      course->heading_deg_per_seed.push_back(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
     const OdometryError e = CalcOdometryError(o->result.odometry_final_pose,
                                               o->result.gt_final_pose, o->gt_path_length_m);
     course->errors.push_back(e);
+    course->position_pct_per_seed.push_back(e.position_pct);
+    course->heading_deg_per_seed.push_back(e.heading_deg);
     pct.push_back(e.position_pct);
     deg.push_back(e.heading_deg);
     len.push_back(e.path_length_m);
@@ -273,14 +280,17 @@ EvalResult RunProtocol(const ProtocolOptions& options,
     }
     return runs;
   };
-  const auto com_take = [](double* mm, int* falls, std::vector<SeriesSample>* series) {
-    return [mm, falls, series](const std::vector<const RunOutcome*>& outcomes) {
+  const auto com_take = [](double* mm, int* falls, std::vector<double>* per_seed,
+                           std::vector<SeriesSample>* series) {
+    return [mm, falls, per_seed, series](const std::vector<const RunOutcome*>& outcomes) {
       std::vector<double> e;
       for (const RunOutcome* o : outcomes) {
         if (o->result.fell) {
           ++*falls;
+          per_seed->push_back(std::numeric_limits<double>::quiet_NaN());
         } else {
           e.push_back(o->result.window.com_error_y_mm_mean);
+          per_seed->push_back(e.back());
         }
       }
       *mm = Mean(e);
@@ -289,12 +299,13 @@ EvalResult RunProtocol(const ProtocolOptions& options,
   };
   std::vector<SeriesSample> spot_series;
   if (sel.com) {
-    experiments.push_back(std::make_unique<OneRound>(
-        com_runs("com_on_the_spot", kOnTheSpotSpeed, true),
-        com_take(&result.com.in_place_mm, &result.com.in_place_falls, &spot_series)));
+    experiments.push_back(
+        std::make_unique<OneRound>(com_runs("com_on_the_spot", kOnTheSpotSpeed, true),
+                                   com_take(&result.com.in_place_mm, &result.com.in_place_falls,
+                                            &result.com.in_place_per_seed, &spot_series)));
     experiments.push_back(std::make_unique<OneRound>(
         com_runs("com_" + Fixed(options.com_speed, 2) + "mps", options.com_speed, false),
-        com_take(&result.com.v10_mm, &result.com.v10_falls, nullptr)));
+        com_take(&result.com.v10_mm, &result.com.v10_falls, &result.com.v10_per_seed, nullptr)));
   }
 
   // the fixed forward request, closed and open loop

@@ -107,6 +107,9 @@ struct PushResult {
   double walk_speed;  ///< forward request [m/s]
   ImpulseSearch search;
   double heading_at_push_max_deg = 0.0;  ///< max |true heading| at the push time over the runs
+  /// Per trial of search.trials(), per seed in the order of the runs (seed 1 first): whether it
+  /// fell (the seed statistics of the report, seed_stats.h).
+  std::vector<std::vector<bool>> trial_fell_per_seed;
 };
 
 struct CourseResult {
@@ -118,6 +121,10 @@ struct CourseResult {
   double position_pct_mean = std::numeric_limits<double>::quiet_NaN();  ///< over errors
   double heading_deg_mean = std::numeric_limits<double>::quiet_NaN();
   double path_length_mean_m = std::numeric_limits<double>::quiet_NaN();
+  /// Per seed, in the order of the runs (seed 1 first): the position and heading errors, NaN
+  /// for a seed that fell (the seed statistics of the report, seed_stats.h).
+  std::vector<double> position_pct_per_seed;
+  std::vector<double> heading_deg_per_seed;
 };
 
 /// Mean |com_expected_y - com_measured_y| over the measured window, mean over seeds [mm]; NaN if
@@ -129,6 +136,9 @@ struct ComErrorResult {
   double max_forward_request = std::numeric_limits<double>::quiet_NaN();  ///< [m/s]
   int in_place_falls = 0;
   int v10_falls = 0;
+  /// Per seed, in the order of the runs (seed 1 first), NaN for a seed that fell (seed_stats.h).
+  std::vector<double> in_place_per_seed;
+  std::vector<double> v10_per_seed;
 };
 
 /// The series the plots need (tools/eval_plots.py).

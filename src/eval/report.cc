@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "eval/seed_stats.h"
 #include "sim/json.h"
 
 namespace lipmwalk::eval {
@@ -204,6 +205,73 @@ std::string TrialsText(const ImpulseSearch& s) {
   return t;
 }
 
+// metrics.json "seed_statistics": per metric key (seed_stats.h) the reported value, the median
+// over the seeds, its 95 % bootstrap interval, the interval's exact coverage, the seeds with a
+// value and the value of each seed (null where it has none).
+Json SeedStatisticsJson(const EvalResult& r) {
+  Json out = Json::Object();
+  out.Set("what",
+          Json::String("per metric: one value per noise seed (src/eval/seed_stats.h), their median "
+                       "and the 95 % percentile-bootstrap interval of the median; coverage: the "
+                       "exact probability that the interval's order statistics enclose the true "
+                       "median (null where values tie)"));
+  for (const SeedStatistic& s : SeedStatistics(r)) {
+    Json per_seed = Json::Array();
+    for (double v : s.per_seed) per_seed.Push(Json::Number(v));
+    out.Set(s.key, Json::Object()
+                       .Set("reported", Json::Number(s.reported))
+                       .Set("median", Json::Number(s.median))
+                       .Set("ci95_lo", Json::Number(s.ci95_lo))
+                       .Set("ci95_hi", Json::Number(s.ci95_hi))
+                       .Set("coverage", Json::Number(s.coverage))
+                       .Set("seeds", Json::Int(s.n))
+                       .Set("per_seed", per_seed));
+  }
+  return out;
+}
+
+int DigitsOf(const std::string& unit) {
+  return unit == "deg/s" || unit == "deg" ? 1 : (unit == "mm" || unit[0] == '%' ? 2 : 3);
+}
+
+// report.md's section on the seeds: every metric's median and 95 % confidence interval.
+std::string SeedStatisticsSection(const EvalResult& r) {
+  std::ostringstream md;
+  const int k = r.options.seeds;
+  md << "## Over the seeds: median and 95 % confidence (simulated)\n\n";
+  md << "Each metric as one value per noise seed (" << k << (k == 1 ? " seed" : " seeds")
+     << "; a ramp's maximum: the highest speed that seed measured on a point it did not fall "
+        "on; a push: the largest impulse of the search that seed held, at least the reported "
+        "one, on the search's grid; src/eval/seed_stats.h), the median over the seeds and the "
+        "95 % percentile-bootstrap confidence interval of that median (src/eval/bootstrap.h). "
+        "With K seeds the bootstrap can only return the seeds' own values: for 3 or 5 seeds "
+        "the interval is their range, which encloses the true median with probability "
+     << Num(100.0 * OrderStatisticCoverage(3, 1, 3), 0) << " % (3 seeds) or "
+     << Num(100.0 * OrderStatisticCoverage(5, 1, 5), 1)
+     << " % (5), not 95 %; with more seeds it cuts inside the range and stays below 95 % (the "
+        "percentile bootstrap of a median is too narrow for few values). Column *coverage*: "
+        "the exact, distribution-free probability that this interval encloses the true median "
+        "(blank where values tie). Two figures whose intervals overlap are not shown to "
+        "differ.\n\n";
+  if (k < 2) {
+    md << "One seed: no interval (run with --seeds 6 for a 95 % statement).\n\n";
+  }
+  md << "| Metric | reported | median over seeds | 95 % confidence | coverage | per seed |\n";
+  md << "|---|---|---|---|---|---|\n";
+  for (const SeedStatistic& s : SeedStatistics(r)) {
+    if (s.n == 0 && std::isnan(s.reported)) continue;  // not measured
+    const int d = DigitsOf(s.unit);
+    std::string seeds;
+    for (double v : s.per_seed) seeds += (seeds.empty() ? "" : " / ") + Num(v, d);
+    md << "| " << s.label << " [" << s.unit << "] | " << Num(s.reported, d) << " | "
+       << Num(s.median, d) << " | " << Num(s.ci95_lo, d) << " .. " << Num(s.ci95_hi, d) << " | "
+       << (std::isnan(s.coverage) ? std::string() : Num(100.0 * s.coverage, 1) + " %") << " | "
+       << seeds << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
 std::string PushValueText(const PushResult* p) {
   if (p == nullptr) return "not run";
   if (p->search.trials().empty()) return "not run";
@@ -305,6 +373,7 @@ std::string FormatMetricsJson(const EvalResult& r, const ReportContext& ctx) {
   j.Set("falls_by_group", falls);
   j.Set("runs_by_group", runs);
   j.Set("com_error_y_mm_max_forward_request_mps", Json::Number(r.com.max_forward_request));
+  j.Set("seed_statistics", SeedStatisticsJson(r));
 
   Json ramps = Json::Object();
   for (const RampResult& ramp : r.ramps) {
@@ -455,6 +524,8 @@ std::string FormatReport(const EvalResult& r, const ReportContext& ctx) {
      << " x |\n";
   md << "| runs that fell (all groups; expected at the limits) | " << r.falls_total << " of "
      << r.runs_total << " |\n\n";
+
+  md << SeedStatisticsSection(r);
 
   md << "## The paper's figures (a real Nao, not comparable)\n\n";
   md << "Graf & Röfer 2010, section 4, measured on a real Nao with their walk. Listed for "

@@ -63,7 +63,12 @@ bool ClearlyLarger(double closed_Ns, double open_Ns, double resolution_Ns);
 /// odometry_error_pct, odometry_error_deg, engine_cycle_us_median, realtime_factor, falls_total,
 /// then the details (ramps, pushes, courses, falls by group, the closed against the open loop's
 /// pushes, the paper's real-robot figures apart, machine). A value that could not be measured is
-/// null.
+/// null. "seed_statistics": per metric key above (dotted for the nested ones:
+/// "com_error_y_mm.in_place", "push_max_Ns_half_speed_open_loop.lateral", ...) the metric over
+/// the noise seeds (seed_stats.h): reported, median, ci95_lo, ci95_hi (the 95 % percentile-
+/// bootstrap interval of the median), coverage (its exact probability of enclosing the median;
+/// null where values tie), seeds (with a value), per_seed (null where a seed has none).
+/// report.md's section "Over the seeds: median and 95 % confidence" shows the same.
 std::string FormatMetricsJson(const EvalResult& result, const ReportContext& context);
 
 /// Text of a number with `digits` decimals, "n/a" for NaN or infinity, never "-0.00".

@@ -30,6 +30,10 @@ struct RampPoint {
   double measured_max = std::numeric_limits<double>::quiet_NaN();
   /// Mean over those seeds of mean |com_expected_y - com_measured_y| over the window [mm].
   double com_error_y_mm = std::numeric_limits<double>::quiet_NaN();
+  /// Per seed, in the order of the runs (seed 1 first): the speed and the CoM y-error as above,
+  /// NaN for a seed that fell (the seed statistics of the report, seed_stats.h).
+  std::vector<double> measured_per_seed;
+  std::vector<double> com_error_per_seed;
 
   bool holds() const { return seeds > 0 && falls == 0; }
 };
