@@ -2,12 +2,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "eval/seed_stats.h"
 
 namespace lipmwalk::tune {
 namespace {
@@ -185,9 +188,60 @@ std::string ReportMarkdown(const TuneSpec& spec, const TuneResult& result, const
     << Short(spec.objective.fall_penalty) << ", speed_error " << Short(spec.objective.speed_error)
     << ", invalid_penalty " << Short(spec.objective.invalid_penalty) << ".\n";
 
+  if (spec.seeds > 1) {
+    // the rating over the noise seeds: a set's value is the mean of its per-seed ratings
+    const std::vector<double> rs = RatingPerSeed(spec, st), rb = RatingPerSeed(spec, be);
+    std::vector<double> diff;
+    int better = 0;
+    for (std::size_t k = 0; k < rs.size() && k < rb.size(); ++k) {
+      diff.push_back(rb[k] - rs[k]);
+      better += rb[k] < rs[k] ? 1 : 0;
+    }
+    s << "\n## Over the noise seeds (start and best)\n\n"
+      << "The rating of each set per noise seed (seed index k = 0.." << spec.seeds - 1
+      << " after each scenario's own seed: every scenario's share on that seed, weighted), its "
+         "median over the seeds and the 95 % percentile-bootstrap confidence interval of the "
+         "median (src/eval/bootstrap.h); coverage: the exact probability that the interval "
+         "encloses the true median (src/eval/seed_stats.h; with 3 or 5 seeds the interval is "
+         "their range: 75 % or 93.8 %). best - start: the paired difference per seed.\n\n"
+      << "| set | per seed | median | 95 % confidence | coverage |\n|---|---|---:|---|---:|\n";
+    const auto row = [&](const std::string& name, const std::vector<double>& v) {
+      const eval::SeedStatistic m = eval::MakeSeedStatistic("", name, "", 0.0, v);
+      std::string seeds;
+      for (double x : v) seeds += (seeds.empty() ? "" : " / ") + Fixed(x, 4);
+      s << "| " << name << " | " << seeds << " | " << Fixed(m.median, 4) << " | "
+        << Fixed(m.ci95_lo, 4) << " .. " << Fixed(m.ci95_hi, 4) << " | "
+        << (std::isnan(m.coverage) ? std::string() : Fixed(100.0 * m.coverage, 1) + " %") << " |\n";
+    };
+    row("start", rs);
+    row("best", rb);
+    row("best - start", diff);
+    s << "\nThe best set rates better than the start on " << better << " of " << diff.size()
+      << " seeds.\n";
+  }
+
   s << "\n## Spec\n\n```yaml\n"
     << spec.text << (spec.text.empty() || spec.text.back() == '\n' ? "" : "\n") << "```\n";
   return s.str();
+}
+
+std::vector<double> RatingPerSeed(const TuneSpec& spec, const Evaluation& e) {
+  const std::size_t k_seeds = static_cast<std::size_t>(std::max(1, spec.seeds));
+  if (!e.valid || spec.scenarios.size() % k_seeds != 0 ||
+      e.ratings.size() != spec.scenarios.size()) {
+    return {};
+  }
+  std::vector<double> out(k_seeds, 0.0);
+  for (std::size_t i = 0; i < spec.scenarios.size(); ++i) {
+    // WithNoiseSeeds: scenario s's copies lie at s K + k, each with 1/K of the weight
+    // as CombineRatings: the weighted parts of the scenario's share
+    const ScenarioRating& r = e.ratings[i];
+    const ObjectiveWeights& a = spec.objective;
+    out[i % k_seeds] += static_cast<double>(k_seeds) * spec.scenarios[i].weight *
+                        (a.com_error_y * r.com_error_y_mm + a.speed_error * r.speed_error_mm_s +
+                         a.fall_penalty * r.fall_factor);
+  }
+  return out;
 }
 
 void WriteTuneOutputs(const std::string& dir, const TuneSpec& spec, const TuneResult& result,

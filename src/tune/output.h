@@ -9,10 +9,13 @@
 //                    lipmwalk's config loading and a scenario's `params:` accept it, under a
 //                    comment header naming the spec, the objective value and the date.
 //   report.md        the spec, the best value per iteration, the best parameters against the
-//                    start values, the best set's rating per scenario, and the wall time.
+//                    start values, the best set's rating per scenario, and the wall time; with
+//                    several noise seeds the start's and the best's rating per seed, median and
+//                    95 % confidence interval (RatingPerSeed).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "tune/spec.h"
 #include "tune/tuner.h"
@@ -36,7 +39,13 @@ std::string BestParamsYaml(const TuneSpec& spec, const TuneResult& result);
 /// best.yaml: a comment header, then BestParamsYaml.
 std::string BestFile(const TuneSpec& spec, const TuneResult& result, const RunInfo& info);
 
-/// report.md.
+/// A set's rating per noise seed of a spec expanded by WithNoiseSeeds (K = spec.seeds): entry k
+/// is sum_s weight_s share_s over the spec's scenarios on their k-th seed (their mean is
+/// e.value). Empty for an invalid set or a spec whose scenarios are not K copies each.
+std::vector<double> RatingPerSeed(const TuneSpec& spec, const Evaluation& e);
+
+/// report.md (with --seeds K > 1 also the start's and the best set's rating per seed, their
+/// medians and 95 % bootstrap intervals, and the paired difference).
 std::string ReportMarkdown(const TuneSpec& spec, const TuneResult& result, const RunInfo& info);
 
 /// Writes the three files into dir (created if missing).

@@ -151,5 +151,49 @@ GTEST_TEST(TuneOutputTest, WritesTheThreeFiles) {
   EXPECT_EQ(UtcNow().size(), std::string("2024-01-02T03:04:05Z").size());
 }
 
+// --seeds 3: each set's rating per seed, whose mean is its rating, and the report's section
+GTEST_TEST(OutputTest, ThePerSeedRatingsAverageToTheRatingAndTheReportGivesTheirInterval) {
+  Fixture f;
+  const TuneSpec spec = WithNoiseSeeds(f.spec, 3);
+  ASSERT_EQ(spec.scenarios.size(), 3u);
+  // the start rates 5.0 / 4.0 / 6.0 on the three seeds, the best 2.0 / 1.5 / 4.5
+  const auto make = [&](double a, double b, double c) {
+    std::vector<ScenarioRating> r(3);
+    r[0].com_error_y_mm = a;
+    r[1].com_error_y_mm = b;
+    r[2].com_error_y_mm = c;
+    return CombineRatings(spec, r);
+  };
+  TuneResult result;
+  result.evaluations = {make(5.0, 4.0, 6.0), make(2.0, 1.5, 4.5)};
+  result.pso.evaluations = {{0, 0, Eigen::Vector2d(0.262, 0.01), result.evaluations[0].value},
+                            {0, 1, Eigen::Vector2d(0.25, 0.0123), result.evaluations[1].value}};
+  result.pso.best_index = 1;
+  result.pso.best_value_per_iteration = {result.evaluations[1].value};
+  const std::vector<double> start = RatingPerSeed(spec, result.evaluations[0]);
+  ASSERT_EQ(start.size(), 3u);
+  EXPECT_NEAR(start[0], 5.0, 1e-12);
+  EXPECT_NEAR(start[1], 4.0, 1e-12);
+  EXPECT_NEAR(start[2], 6.0, 1e-12);
+  EXPECT_NEAR((start[0] + start[1] + start[2]) / 3.0, result.evaluations[0].value, 1e-12);
+  EXPECT_TRUE(RatingPerSeed(spec, InvalidEvaluation(spec, "no")).empty());
+  EXPECT_TRUE(RatingPerSeed(f.spec, result.evaluations[0]).size() == 1u ||
+              RatingPerSeed(f.spec, result.evaluations[0]).empty());
+  const std::string md = ReportMarkdown(spec, result, f.info);
+  EXPECT_NE(md.find("## Over the noise seeds (start and best)"), std::string::npos) << md;
+  // 3 seeds: the interval is their range (coverage 75 %)
+  EXPECT_NE(md.find("| start | 5.0000 / 4.0000 / 6.0000 | 5.0000 | 4.0000 .. 6.0000 | 75.0 % |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("| best - start | -3.0000 / -2.5000 / -1.5000 | -2.5000 | -3.0000 .. -1.5000 |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("better than the start on 3 of 3 seeds"), std::string::npos);
+  // one seed: no such section
+  EXPECT_EQ(ReportMarkdown(f.spec, f.result, f.info).find("Over the noise seeds"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace lipmwalk::tune
