@@ -14,6 +14,8 @@
 // --balance [--quick]: issue 12's balance targets over the population (--robots N, default 8),
 // open and closed loop (src/eval/balance_protocol.h, doc/balance.md); DIR/report.md,
 // DIR/metrics.json, DIR/fig10_push.svg, DIR/series/fig10_push.csv.
+// --compare BASE DIR...: the ablation table of evaluation folders (src/eval/ablation.h),
+// DIR/ablation.md; runs nothing.
 // --sensitivity: one variation field at a time (src/eval/sensitivity.h), K seeds (default 2);
 // DIR/report.md, DIR/metrics.json, DIR/sensitivity.md (the table).
 // Every argument and every input file (the --params overlays onto the engine's parameters, the
@@ -30,12 +32,14 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli/cli.h"
 #include "config/params_yaml.h"
+#include "eval/ablation.h"
 #include "eval/balance_protocol.h"
 #include "eval/population.h"
 #include "eval/protocol.h"
@@ -184,6 +188,7 @@ int main(int argc, char** argv) {
   bool balance = false;  // --balance: src/eval/balance_protocol.h
   std::string out_dir;
   std::vector<std::string> param_files;
+  std::vector<std::string> compare_dirs;  // --compare: src/eval/ablation.h
   std::string command = "lipmwalk-eval";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   CLI::App app(
@@ -224,9 +229,38 @@ int main(int argc, char** argv) {
                "doc/balance.md)")
       ->excludes("--sensitivity")
       ->excludes(video_opt);
+  app.add_option("--compare", compare_dirs,
+                 "The ablation table: evaluation folders, the baseline first; writes "
+                 "DIR/ablation.md (each metric's median and 95 % interval over the seeds, and "
+                 "whether it differs from the baseline beyond noise). Runs nothing")
+      ->type_name("DIR...");
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
+  if (!compare_dirs.empty()) {
+    if (compare_dirs.size() < 2) {
+      return cli::UsageError(app, "--compare needs the baseline folder and at least one more");
+    }
+    try {
+      std::vector<std::string> names;
+      std::vector<std::map<std::string, ev::MetricOverSeeds>> runs;
+      for (const std::string& d : compare_dirs) {
+        names.push_back(fs::path(d).lexically_normal().filename().string());
+        if (names.back().empty())
+          names.back() = fs::path(d).lexically_normal().parent_path().filename().string();
+        runs.push_back(ev::ReadSeedStatistics((fs::path(d) / "metrics.json").string()));
+      }
+      const std::string table = "# Ablation against " + names[0] + " (simulated)\n\n" +
+                                ev::FormatAblationTable(names, runs) + "\nCommand: `" + command +
+                                "`\n";
+      fs::create_directories(out_dir);
+      ev::WriteTextFile((fs::path(out_dir) / "ablation.md").string(), table);
+      std::printf("%s", table.c_str());
+    } catch (const std::exception& e) {
+      return cli::InputError(app, e.what());
+    }
+    return 0;
+  }
   if (const std::string e = lipmwalk::exec::CheckExecOptions(exec_options); !e.empty()) {
     return cli::UsageError(app, e);
   }

@@ -2,6 +2,7 @@
 # `lipmwalk-eval`): speed ramps, CoM y-error, push searches, odometry courses, cost, and the
 # report (metrics.json, report.md). Depends on lipmwalk_sim.
 add_library(lipmwalk_eval STATIC
+  ablation.cc
   balance_protocol.cc
   bootstrap.cc
   seed_stats.cc

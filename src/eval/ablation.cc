@@ -1,0 +1,135 @@
+#include "eval/ablation.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "eval/report.h"
+
+namespace lipmwalk::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Number(const YAML::Node& n) {
+  if (!n || n.IsNull()) return kNaN;
+  return n.as<double>();
+}
+
+int DigitsFor(const std::string& key) {
+  if (key == "turn_max_dps" || key == "odometry_error_deg") return 1;
+  if (key.rfind("com_error", 0) == 0 || key.rfind("odometry", 0) == 0) return 2;
+  return 3;
+}
+
+}  // namespace
+
+std::map<std::string, MetricOverSeeds> ReadSeedStatistics(const std::string& metrics_json) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(metrics_json);  // JSON is YAML
+  } catch (const std::exception& e) {
+    throw std::runtime_error(metrics_json + ": " + e.what());
+  }
+  const YAML::Node stats = root["seed_statistics"];
+  if (!stats || !stats.IsMap()) {
+    throw std::runtime_error(metrics_json +
+                             ": no seed_statistics (an evaluation of this version, "
+                             "lipmwalk-eval without --robots, writes them)");
+  }
+  std::map<std::string, MetricOverSeeds> out;
+  for (const auto& kv : stats) {
+    if (!kv.second.IsMap()) continue;  // "what"
+    MetricOverSeeds m;
+    m.reported = Number(kv.second["reported"]);
+    m.median = Number(kv.second["median"]);
+    m.ci95_lo = Number(kv.second["ci95_lo"]);
+    m.ci95_hi = Number(kv.second["ci95_hi"]);
+    m.seeds = kv.second["seeds"] ? kv.second["seeds"].as<int>() : 0;
+    out[kv.first.as<std::string>()] = m;
+  }
+  return out;
+}
+
+NoiseVerdict CompareToBaseline(const MetricOverSeeds& base, const MetricOverSeeds& x) {
+  if (base.seeds == 0 || x.seeds == 0 || std::isnan(base.median) || std::isnan(x.median)) {
+    return NoiseVerdict::kNotMeasured;
+  }
+  if (base.seeds < 2 || x.seeds < 2) return NoiseVerdict::kOneSeed;
+  if (x.ci95_lo > base.ci95_hi) return NoiseVerdict::kHigher;
+  if (x.ci95_hi < base.ci95_lo) return NoiseVerdict::kLower;
+  return NoiseVerdict::kWithinNoise;
+}
+
+const char* VerdictText(NoiseVerdict v) {
+  switch (v) {
+    case NoiseVerdict::kWithinNoise:
+      return "within noise";
+    case NoiseVerdict::kHigher:
+      return "higher (beyond noise)";
+    case NoiseVerdict::kLower:
+      return "lower (beyond noise)";
+    case NoiseVerdict::kOneSeed:
+      return "one seed";
+    case NoiseVerdict::kNotMeasured:
+      return "not measured";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& AblationKeys() {
+  static const std::vector<std::string> keys = {
+      "forward_max_mps",         "backward_max_mps",
+      "sideways_max_mps",        "turn_max_dps",
+      "com_error_y_mm.in_place", "com_error_y_mm.max_forward",
+      "push_max_Ns.lateral",     "push_max_Ns.forward",
+      "push_max_Ns.backward",    "push_max_Ns_open_loop.lateral",
+      "odometry_error_pct",      "odometry_error_deg"};
+  return keys;
+}
+
+std::string FormatAblationTable(const std::vector<std::string>& names,
+                                const std::vector<std::map<std::string, MetricOverSeeds>>& runs) {
+  if (names.size() != runs.size() || runs.empty()) {
+    throw std::invalid_argument("FormatAblationTable: one name per run, at least the baseline");
+  }
+  std::ostringstream md;
+  md << "Each cell: the median over the seeds [its 95 % confidence interval] (seed_stats.h); "
+        "against the baseline `"
+     << names[0]
+     << "`: *within noise* where the intervals overlap (with 3 seeds each interval is the "
+        "seeds' range), *beyond noise* where they do not; *one seed*: no interval to tell.\n\n";
+  md << "| metric |";
+  for (const std::string& n : names) md << " " << n << " |";
+  for (std::size_t i = 1; i < names.size(); ++i)
+    md << " " << names[i] << " vs " << names[0] << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < 2 * names.size() - 1; ++i) md << "---|";
+  md << "\n";
+  const auto find = [](const std::map<std::string, MetricOverSeeds>& run, const std::string& key) {
+    const auto it = run.find(key);
+    return it == run.end() ? MetricOverSeeds{kNaN, kNaN, kNaN, kNaN, 0} : it->second;
+  };
+  for (const std::string& key : AblationKeys()) {
+    const int d = DigitsFor(key);
+    md << "| " << key << " |";
+    for (const auto& run : runs) {
+      const MetricOverSeeds m = find(run, key);
+      md << " " << FormatFixed(m.median, d);
+      if (m.seeds >= 2)
+        md << " [" << FormatFixed(m.ci95_lo, d) << " .. " << FormatFixed(m.ci95_hi, d) << "]";
+      md << " |";
+    }
+    const MetricOverSeeds base = find(runs[0], key);
+    for (std::size_t i = 1; i < runs.size(); ++i) {
+      md << " " << VerdictText(CompareToBaseline(base, find(runs[i], key))) << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace lipmwalk::eval

@@ -1,0 +1,76 @@
+// The ablation table (ablation.h): a difference within noise when the seed intervals overlap,
+// beyond it when they do not, no verdict from one seed; metrics.json read back.
+#include "eval/ablation.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace lipmwalk::eval {
+namespace {
+
+MetricOverSeeds M(double median, double lo, double hi, int seeds) {
+  return MetricOverSeeds{median, median, lo, hi, seeds};
+}
+
+GTEST_TEST(AblationTest, OverlappingIntervalsAreWithinNoise) {
+  // issue 15's CoM y-error of the defaults on seeds 1-3 (2.09 / 1.58 / 1.60 mm): range 1.58..2.09
+  const MetricOverSeeds base = M(1.60, 1.58, 2.09, 3);
+  EXPECT_EQ(CompareToBaseline(base, M(1.96, 1.90, 2.30, 3)), NoiseVerdict::kWithinNoise);
+  EXPECT_EQ(CompareToBaseline(base, M(0.80, 0.62, 0.87, 3)), NoiseVerdict::kLower);
+  EXPECT_EQ(CompareToBaseline(base, M(3.00, 2.50, 3.10, 3)), NoiseVerdict::kHigher);
+  // touching ends overlap
+  EXPECT_EQ(CompareToBaseline(base, M(2.5, 2.09, 2.8, 3)), NoiseVerdict::kWithinNoise);
+  // one seed: no interval, no verdict, however large the difference
+  EXPECT_EQ(CompareToBaseline(base, M(9.0, 9.0, 9.0, 1)), NoiseVerdict::kOneSeed);
+  EXPECT_EQ(CompareToBaseline(base, M(NAN, NAN, NAN, 0)), NoiseVerdict::kNotMeasured);
+}
+
+GTEST_TEST(AblationTest, TheTableMarksEachOverlayAgainstTheBaseline) {
+  std::map<std::string, MetricOverSeeds> base, a, b;
+  base["com_error_y_mm.in_place"] = M(1.60, 1.58, 2.09, 3);
+  a["com_error_y_mm.in_place"] = M(0.80, 0.62, 0.87, 3);
+  b["com_error_y_mm.in_place"] = M(2.0, 2.0, 2.0, 1);
+  base["push_max_Ns.lateral"] = M(3.25, 3.25, 3.375, 3);
+  a["push_max_Ns.lateral"] = M(3.375, 3.25, 3.5, 3);
+  const std::string md = FormatAblationTable({"defaults", "a", "b"}, {base, a, b});
+  EXPECT_NE(md.find("| metric | defaults | a | b | a vs defaults | b vs defaults |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| com_error_y_mm.in_place | 1.60 [1.58 .. 2.09] | 0.80 [0.62 .. 0.87] | 2.00 "
+                    "| lower (beyond noise) | one seed |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| push_max_Ns.lateral | 3.250 [3.250 .. 3.375] | 3.375 [3.250 .. 3.500] | "
+                    "n/a | within noise | not measured |"),
+            std::string::npos)
+      << md;
+  EXPECT_THROW(FormatAblationTable({"x"}, {}), std::invalid_argument);
+}
+
+GTEST_TEST(AblationTest, SeedStatisticsAreReadFromMetricsJson) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ablation_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  std::ofstream(path) << "{\"forward_max_mps\": 0.4, \"seed_statistics\": {\"what\": \"text\", "
+                         "\"forward_max_mps\": {\"reported\": 0.39, \"median\": 0.4, \"ci95_lo\": "
+                         "0.38, \"ci95_hi\": 0.41, \"coverage\": 0.75, \"seeds\": 3, \"per_seed\": "
+                         "[0.38, 0.4, 0.41]}, \"odometry_error_pct\": {\"reported\": null, "
+                         "\"median\": null, \"ci95_lo\": null, \"ci95_hi\": null, \"coverage\": "
+                         "null, \"seeds\": 0, \"per_seed\": [null]}}}\n";
+  const std::map<std::string, MetricOverSeeds> m = ReadSeedStatistics(path);
+  ASSERT_EQ(m.count("forward_max_mps"), 1u);
+  EXPECT_DOUBLE_EQ(m.at("forward_max_mps").ci95_lo, 0.38);
+  EXPECT_EQ(m.at("forward_max_mps").seeds, 3);
+  EXPECT_TRUE(std::isnan(m.at("odometry_error_pct").median));
+  std::ofstream(path) << "{\"forward_max_mps\": 0.4}\n";
+  EXPECT_THROW(ReadSeedStatistics(path), std::runtime_error);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace lipmwalk::eval
