@@ -49,6 +49,7 @@ std::map<std::string, MetricOverSeeds> ReadSeedStatistics(const std::string& met
     m.ci95_lo = Number(kv.second["ci95_lo"]);
     m.ci95_hi = Number(kv.second["ci95_hi"]);
     m.seeds = kv.second["seeds"] ? kv.second["seeds"].as<int>() : 0;
+    m.resolution = Number(kv.second["resolution"]);
     out[kv.first.as<std::string>()] = m;
   }
   return out;
@@ -59,8 +60,14 @@ NoiseVerdict CompareToBaseline(const MetricOverSeeds& base, const MetricOverSeed
     return NoiseVerdict::kNotMeasured;
   }
   if (base.seeds < 2 || x.seeds < 2) return NoiseVerdict::kOneSeed;
-  if (x.ci95_lo > base.ci95_hi) return NoiseVerdict::kHigher;
-  if (x.ci95_hi < base.ci95_lo) return NoiseVerdict::kLower;
+  double res = 0.0;
+  for (const double r : {base.resolution, x.resolution}) {
+    if (std::isfinite(r) && r > res) res = r;
+  }
+  // a small margin: grid values are sums of halvings, exact, but read back from "%.6g"
+  const double margin = res * (1.0 + 1e-6);
+  if (x.ci95_lo > base.ci95_hi + margin) return NoiseVerdict::kHigher;
+  if (x.ci95_hi < base.ci95_lo - margin) return NoiseVerdict::kLower;
   return NoiseVerdict::kWithinNoise;
 }
 
@@ -101,7 +108,8 @@ std::string FormatAblationTable(const std::vector<std::string>& names,
         "against the baseline `"
      << names[0]
      << "`: *within noise* where the intervals overlap (with 3 seeds each interval is the "
-        "seeds' range), *beyond noise* where they do not; *one seed*: no interval to tell.\n\n";
+        "seeds' range) or, for a push, lie no more than the search's resolution apart, *beyond "
+        "noise* where they do not; *one seed*: no interval to tell.\n\n";
   md << "| metric |";
   for (const std::string& n : names) md << " " << n << " |";
   for (std::size_t i = 1; i < names.size(); ++i)
@@ -111,7 +119,7 @@ std::string FormatAblationTable(const std::vector<std::string>& names,
   md << "\n";
   const auto find = [](const std::map<std::string, MetricOverSeeds>& run, const std::string& key) {
     const auto it = run.find(key);
-    return it == run.end() ? MetricOverSeeds{kNaN, kNaN, kNaN, kNaN, 0} : it->second;
+    return it == run.end() ? MetricOverSeeds{kNaN, kNaN, kNaN, kNaN, 0, kNaN} : it->second;
   };
   for (const std::string& key : AblationKeys()) {
     const int d = DigitsFor(key);

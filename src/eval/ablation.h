@@ -4,9 +4,10 @@
 // metrics.json (their "seed_statistics", seed_stats.h).
 //
 // A difference is *within noise* when the two medians' 95 % confidence intervals over the seeds
-// overlap (the seed-to-seed spread: with 3 seeds each interval is the seeds' range), and
-// *beyond noise* when they do not. With one seed there is no interval: the verdict is "one
-// seed", not a difference (a one-seed figure can sit 30 % off the others, issue 15).
+// overlap (the seed-to-seed spread: with 3 seeds each interval is the seeds' range) or, for a
+// push, lie no more than the search's resolution apart, and *beyond noise* when they do not. With
+// one seed there is no interval: the verdict is "one seed", not a difference (a one-seed figure can
+// sit 30 % off the others, issue 15).
 #pragma once
 
 #include <map>
@@ -22,6 +23,7 @@ struct MetricOverSeeds {
   double ci95_lo = 0.0;
   double ci95_hi = 0.0;
   int seeds = 0;
+  double resolution = 0.0;  ///< a push search's resolution [N s]; NaN for the other metrics
 };
 
 /// Metric key -> its statistic, from a metrics.json file.
@@ -30,8 +32,10 @@ std::map<std::string, MetricOverSeeds> ReadSeedStatistics(const std::string& met
 
 enum class NoiseVerdict { kWithinNoise, kHigher, kLower, kOneSeed, kNotMeasured };
 
-/// `x` against `base`: intervals that overlap are within noise; kHigher / kLower when x's whole
-/// interval lies above / below base's; kOneSeed when either has fewer than 2 seeds.
+/// `x` against `base`: intervals that overlap, or lie apart by no more than the larger of the two
+/// search resolutions (a push: per-seed values on a bisection grid), are within noise; kHigher /
+/// kLower when x's whole interval lies above / below base's beyond that; kOneSeed when either
+/// has fewer than 2 seeds.
 NoiseVerdict CompareToBaseline(const MetricOverSeeds& base, const MetricOverSeeds& x);
 
 /// "within noise", "higher (beyond noise)", "lower (beyond noise)", "one seed", "not measured".

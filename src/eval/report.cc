@@ -224,6 +224,7 @@ Json SeedStatisticsJson(const EvalResult& r) {
                        .Set("ci95_lo", Json::Number(s.ci95_lo))
                        .Set("ci95_hi", Json::Number(s.ci95_hi))
                        .Set("coverage", Json::Number(s.coverage))
+                       .Set("resolution", Json::Number(s.resolution))
                        .Set("seeds", Json::Int(s.n))
                        .Set("per_seed", per_seed));
   }

@@ -67,7 +67,8 @@ bool ClearlyLarger(double closed_Ns, double open_Ns, double resolution_Ns);
 /// "com_error_y_mm.in_place", "push_max_Ns_half_speed_open_loop.lateral", ...) the metric over
 /// the noise seeds (seed_stats.h): reported, median, ci95_lo, ci95_hi (the 95 % percentile-
 /// bootstrap interval of the median), coverage (its exact probability of enclosing the median;
-/// null where values tie), seeds (with a value), per_seed (null where a seed has none).
+/// null where values tie), resolution (a push search's, null for the others), seeds (with a
+/// value), per_seed (null where a seed has none).
 /// report.md's section "Over the seeds: median and 95 % confidence" shows the same.
 std::string FormatMetricsJson(const EvalResult& result, const ReportContext& context);
 

@@ -125,6 +125,7 @@ std::vector<SeedStatistic> SeedStatistics(const EvalResult& r) {
             std::string("largest push held ") + (half ? "at half speed, " : "on the spot, ") +
                 PushAxisName(axis) + (closed ? "" : ", open loop"),
             "N s", p == nullptr ? kNaN : p->search.LargestHolding(), PushPerSeed(p, k)));
+        if (p != nullptr) out.back().resolution = p->search.Resolution();
       }
     }
   }

@@ -46,6 +46,10 @@ struct SeedStatistic {
   double ci95_lo = std::numeric_limits<double>::quiet_NaN();  ///< BootstrapMedianCi95
   double ci95_hi = std::numeric_limits<double>::quiet_NaN();
   double coverage = std::numeric_limits<double>::quiet_NaN();  ///< see the file comment
+  /// A push search's resolution (ImpulseSearch::Resolution, the width of its last bisection
+  /// interval) [N s]: per-seed values on its grid cannot tell smaller differences; NaN for the
+  /// other metrics.
+  double resolution = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// P(x(i) <= median <= x(j)) for the order statistics of n values of a continuous distribution

@@ -14,7 +14,7 @@ namespace lipmwalk::eval {
 namespace {
 
 MetricOverSeeds M(double median, double lo, double hi, int seeds) {
-  return MetricOverSeeds{median, median, lo, hi, seeds};
+  return MetricOverSeeds{median, median, lo, hi, seeds, NAN};
 }
 
 GTEST_TEST(AblationTest, OverlappingIntervalsAreWithinNoise) {
@@ -28,6 +28,12 @@ GTEST_TEST(AblationTest, OverlappingIntervalsAreWithinNoise) {
   // one seed: no interval, no verdict, however large the difference
   EXPECT_EQ(CompareToBaseline(base, M(9.0, 9.0, 9.0, 1)), NoiseVerdict::kOneSeed);
   EXPECT_EQ(CompareToBaseline(base, M(NAN, NAN, NAN, 0)), NoiseVerdict::kNotMeasured);
+  // pushes: per-seed values on the bisection grid; one grid step apart is not beyond noise
+  MetricOverSeeds push = M(3.25, 3.25, 3.25, 3), next = M(3.375, 3.375, 3.375, 3);
+  EXPECT_EQ(CompareToBaseline(push, next), NoiseVerdict::kHigher);  // no resolution known
+  push.resolution = next.resolution = 0.125;
+  EXPECT_EQ(CompareToBaseline(push, next), NoiseVerdict::kWithinNoise);
+  EXPECT_EQ(CompareToBaseline(push, M(3.5, 3.5, 3.5, 3)), NoiseVerdict::kHigher);
 }
 
 GTEST_TEST(AblationTest, TheTableMarksEachOverlayAgainstTheBaseline) {
