@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
 
 #include "config/yaml_reader.h"
@@ -264,6 +265,35 @@ GTEST_TEST(TuneSpecTest, TheRepositorysExampleSpecLoads) {
   EXPECT_EQ(spec.scenarios[1].name, "forward_20");
   EXPECT_EQ(spec.pso.particles, 8);
   EXPECT_EQ(spec.pso.iterations, 10);
+}
+
+// doc/cluster.md's held-out study: the training runs seeds 1-3, the test seeds 4-8, of the same
+// two scenarios and search as tune/lateral.yaml
+GTEST_TEST(TuneSpecTest, TheHeldOutStudysTrainAndTestSeedsAreDisjoint) {
+  const std::string dir = testing::Env("LIPMWALK_SOURCE_DIR") + "/tune/";
+  const TuneSpec lateral = LoadTuneSpec(dir + "lateral.yaml");
+  const TuneSpec train = LoadTuneSpec(dir + "heldout/train.yaml");
+  const TuneSpec test = LoadTuneSpec(dir + "heldout/test.yaml");
+  EXPECT_EQ(train.seeds, 3);
+  EXPECT_EQ(test.seeds, 5);
+  EXPECT_EQ(train.pso.particles, 8);
+  EXPECT_EQ(train.pso.iterations, 10);
+  EXPECT_EQ(test.pso.particles, 1);  // particle 0: the start, nothing else
+  std::set<long long> train_seeds, test_seeds;
+  for (const auto& [spec, seeds] :
+       {std::make_pair(&train, &train_seeds), std::make_pair(&test, &test_seeds)}) {
+    ASSERT_EQ(spec->parameters.size(), lateral.parameters.size());
+    for (std::size_t d = 0; d < lateral.parameters.size(); ++d) {
+      EXPECT_EQ(spec->parameters[d].key, lateral.parameters[d].key);
+      EXPECT_EQ(spec->parameters[d].min, lateral.parameters[d].min);
+      EXPECT_EQ(spec->parameters[d].max, lateral.parameters[d].max);
+    }
+    for (const TuneScenario& s : WithNoiseSeeds(*spec, spec->seeds).scenarios) {
+      seeds->insert(s.noise_seed);
+    }
+  }
+  EXPECT_EQ(train_seeds, (std::set<long long>{1, 2, 3}));
+  EXPECT_EQ(test_seeds, (std::set<long long>{4, 5, 6, 7, 8}));
 }
 
 GTEST_TEST(TuneSpecTest, NoiseSeedsRepeatEveryScenarioWithItsShareOfTheWeight) {
