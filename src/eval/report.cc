@@ -249,10 +249,10 @@ std::string SeedStatisticsSection(const EvalResult& r) {
         "the interval is their range, which encloses the true median with probability "
      << Num(100.0 * OrderStatisticCoverage(3, 1, 3), 0) << " % (3 seeds) or "
      << Num(100.0 * OrderStatisticCoverage(5, 1, 5), 1)
-     << " % (5), not 95 %; with more seeds it cuts inside the range and stays below 95 % (the "
-        "percentile bootstrap of a median is too narrow for few values). Column *coverage*: "
-        "the exact, distribution-free probability that this interval encloses the true median "
-        "(blank where values tie). Two figures whose intervals overlap are not shown to "
+     << " % (5), not 95 %; with more seeds it cuts inside the range, and its coverage swings "
+        "between about 78 % (6 seeds) and 97 %. Column *coverage*: the exact, "
+        "distribution-free probability that this interval encloses the true median (blank where "
+        "values tie). Two figures whose intervals overlap are not shown to "
         "differ.\n\n";
   if (k < 2) {
     md << "One seed: no interval (run with --seeds 6 for a 95 % statement).\n\n";

@@ -20,10 +20,11 @@
 // (min .. max). The exact, distribution-free probability that the order statistics x(i) .. x(j)
 // of K seeds enclose the true median is P(i <= B <= j - 1), B ~ Binomial(K, 1/2)
 // (`coverage`): 75 % for the range of 3 seeds, 93.8 % for 5. With more seeds the percentile
-// bootstrap cuts inside the range and stays below 95 % (12 seeds: x(4) .. x(9), 85 %): it is too
-// narrow for few values. So with the default 3 seeds the "95 %" interval is the seeds' range and
-// covers the median three times in four; the range of 6 or more seeds would be a >= 95 % interval
-// (96.9 % for 6), the bootstrap's is not. Where values tie (the pushes' bisection grid) the
+// bootstrap cuts inside the range, and its exact coverage swings with K between about 78 % and
+// 97 % (6 seeds: x(2) .. x(5), 78 %; 9 seeds: 96 %; 12 seeds: x(4) .. x(9), 85 %): the interval
+// is not a 95 % one for few values, and `coverage` says what it is. So with the default 3 seeds
+// the "95 %" interval is the seeds' range and covers the median three times in four; 5 seeds
+// (93.8 %) or 9 (96 %) come close to 95 %. Where values tie (the pushes' bisection grid) the
 // coverage is not stated (NaN).
 #pragma once
 

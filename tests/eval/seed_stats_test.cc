@@ -111,8 +111,7 @@ GTEST_TEST(SeedStatsTest, WithThreeSeedsTheIntervalIsTheirRangeAndCoversThreeTim
   EXPECT_DOUBLE_EQ(s.ci95_hi, 2.09);
   EXPECT_DOUBLE_EQ(s.coverage, 0.75);
   // 12 seeds: the interval is narrower than their range, and its coverage is that of the order
-  // statistics it spans (the percentile bootstrap of a median is too narrow for few values: it
-  // stays below 95 %)
+  // statistics it spans (x(4) .. x(9): 85 %, below 95 %)
   std::vector<double> twelve;
   for (int i = 0; i < 12; ++i) twelve.push_back(1.0 + 0.1 * i + 0.013 * (i % 3));
   const SeedStatistic m = MakeSeedStatistic("k", "x", "mm", kNaN, twelve);
