@@ -14,12 +14,16 @@
 // --balance [--quick]: issue 12's balance targets over the population (--robots N, default 8),
 // open and closed loop (src/eval/balance_protocol.h, doc/balance.md); DIR/report.md,
 // DIR/metrics.json, DIR/fig10_push.svg, DIR/series/fig10_push.csv.
+// --compare BASE DIR...: the ablation table of evaluation folders (src/eval/ablation.h),
+// DIR/ablation.md; runs nothing.
 // --sensitivity: one variation field at a time (src/eval/sensitivity.h), K seeds (default 2);
 // DIR/report.md, DIR/metrics.json, DIR/sensitivity.md (the table).
 // Every argument and every input file (the --params overlays onto the engine's parameters, the
 // game half's scenario) is read and checked before DIR is created.
 // Exit status: 0 done, 1 a run, a plot or a video failed, 2 bad arguments. Command line:
 // src/cli/cli.h (--help, --version, --opt=value).
+#include <unistd.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -27,18 +31,22 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <iostream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli/cli.h"
 #include "config/params_yaml.h"
+#include "eval/ablation.h"
 #include "eval/balance_protocol.h"
 #include "eval/population.h"
 #include "eval/protocol.h"
 #include "eval/report.h"
 #include "eval/sensitivity.h"
 #include "exec/exec_cli11.h"
+#include "exec/progress.h"
 #include "sim/engine_controller.h"
 #include "sim/robot_variation.h"
 #include "sim/scenario.h"
@@ -86,13 +94,15 @@ int RunPlots(const std::string& out_dir, const std::vector<std::string>& expecte
 }
 
 int RunSensitivityMode(const ev::ProtocolOptions& options, const std::string& out_dir,
-                       ev::ReportContext* ctx, TimePoint start, const Log& log) {
+                       ev::ReportContext* ctx, TimePoint start, const Log& log,
+                       const std::function<void()>& finish) {
   try {
     const std::vector<ev::SensitivityCase> cases = ev::SensitivityCases();
     fs::create_directories(out_dir);
     std::fprintf(stderr, "lipmwalk-eval: sensitivity, %zu cases, %d seed(s), %d worker(s)\n",
                  cases.size(), options.seeds, options.workers);
     const std::vector<ev::SensitivityRow> rows = ev::RunSensitivity(cases, options, log);
+    finish();
     ctx->total_wall_s = Since(start);
     const fs::path dir(out_dir);
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatSensitivityJson(rows, *ctx));
@@ -103,6 +113,7 @@ int RunSensitivityMode(const ev::ProtocolOptions& options, const std::string& ou
     std::printf("lipmwalk-eval: sensitivity, %zu cases, %d runs in %.1f s\n", rows.size(), runs,
                 ctx->total_wall_s);
   } catch (const std::exception& e) {
+    finish();
     std::fprintf(stderr, "lipmwalk-eval: %s\n", e.what());
     return 1;
   }
@@ -113,7 +124,7 @@ int RunSensitivityMode(const ev::ProtocolOptions& options, const std::string& ou
 
 int RunPopulationMode(const ev::ProtocolOptions& options, int random_robots, bool game_half,
                       const std::string& out_dir, ev::ReportContext* ctx, TimePoint start,
-                      const Log& log) {
+                      const Log& log, const std::function<void()>& finish) {
   ev::PopulationResult pop;
   try {
     // the profiles are read (and checked) before anything is written
@@ -127,6 +138,7 @@ int RunPopulationMode(const ev::ProtocolOptions& options, int random_robots, boo
       const std::string scenario = SourceDir() + "/scenarios/game_half.yaml";
       pop.game_half = ev::RunGameHalves(scenario, robots, options.workers, log);
     }
+    finish();
     const fs::path dir(out_dir);
     for (std::size_t i = 0; i < pop.robots.size(); ++i) {
       const fs::path rdir = dir / "robots" / ev::RobotSlug(pop.robots[i].name);
@@ -147,6 +159,7 @@ int RunPopulationMode(const ev::ProtocolOptions& options, int random_robots, boo
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatPopulationMetricsJson(pop, *ctx));
     ev::WriteTextFile((dir / "report.md").string(), ev::FormatPopulationReport(pop, *ctx));
   } catch (const std::exception& e) {
+    finish();
     std::fprintf(stderr, "lipmwalk-eval: %s\n", e.what());
     return 1;
   }
@@ -175,6 +188,7 @@ int main(int argc, char** argv) {
   bool balance = false;  // --balance: src/eval/balance_protocol.h
   std::string out_dir;
   std::vector<std::string> param_files;
+  std::vector<std::string> compare_dirs;  // --compare: src/eval/ablation.h
   std::string command = "lipmwalk-eval";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   CLI::App app(
@@ -215,9 +229,38 @@ int main(int argc, char** argv) {
                "doc/balance.md)")
       ->excludes("--sensitivity")
       ->excludes(video_opt);
+  app.add_option("--compare", compare_dirs,
+                 "The ablation table: evaluation folders, the baseline first; writes "
+                 "DIR/ablation.md (each metric's median and 95 % interval over the seeds, and "
+                 "whether it differs from the baseline beyond noise). Runs nothing")
+      ->type_name("DIR...");
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
+  if (!compare_dirs.empty()) {
+    if (compare_dirs.size() < 2) {
+      return cli::UsageError(app, "--compare needs the baseline folder and at least one more");
+    }
+    try {
+      std::vector<std::string> names;
+      std::vector<std::map<std::string, ev::MetricOverSeeds>> runs;
+      for (const std::string& d : compare_dirs) {
+        names.push_back(fs::path(d).lexically_normal().filename().string());
+        if (names.back().empty())
+          names.back() = fs::path(d).lexically_normal().parent_path().filename().string();
+        runs.push_back(ev::ReadSeedStatistics((fs::path(d) / "metrics.json").string()));
+      }
+      const std::string table = "# Ablation against " + names[0] + " (simulated)\n\n" +
+                                ev::FormatAblationTable(names, runs) + "\nCommand: `" + command +
+                                "`\n";
+      fs::create_directories(out_dir);
+      ev::WriteTextFile((fs::path(out_dir) / "ablation.md").string(), table);
+      std::printf("%s", table.c_str());
+    } catch (const std::exception& e) {
+      return cli::InputError(app, e.what());
+    }
+    return 0;
+  }
   if (const std::string e = lipmwalk::exec::CheckExecOptions(exec_options); !e.empty()) {
     return cli::UsageError(app, e);
   }
@@ -267,16 +310,31 @@ int main(int argc, char** argv) {
   ctx.git_commit = ev::GitCommit(SourceDir());
   ctx.cpu_model = ev::CpuModel();
   ctx.nproc = static_cast<int>(std::thread::hardware_concurrency());
-  const auto log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
-  if (sensitivity) return RunSensitivityMode(options, out_dir, &ctx, start, log);
-  if (robots >= 0) return RunPopulationMode(options, robots, game_half, out_dir, &ctx, start, log);
+  // one progress line on stderr over every run, whatever the executor (src/exec/progress.h): in
+  // place on a terminal, every 10 % or 30 s in a log; the rounds' lines go between
+  lipmwalk::exec::ProgressLine progress(std::cerr, ::isatty(STDERR_FILENO) != 0, "lipmwalk-eval",
+                                        lipmwalk::exec::SteadySeconds);
+  lipmwalk::exec::InstallProgress(&progress, true);
+  struct Uninstall {
+    lipmwalk::exec::ProgressLine* line;
+    ~Uninstall() {
+      line->Finish();
+      lipmwalk::exec::InstallProgress(nullptr, false);
+    }
+  } uninstall{&progress};
+  const auto log = [&progress](const std::string& line) { progress.Log("  " + line); };
+  const auto finish = [&progress] { progress.Finish(); };
+  if (sensitivity) return RunSensitivityMode(options, out_dir, &ctx, start, log, finish);
+  if (robots >= 0) {
+    return RunPopulationMode(options, robots, game_half, out_dir, &ctx, start, log, finish);
+  }
   ev::EvalResult result;
   try {
     fs::create_directories(out_dir);
     std::fprintf(stderr, "lipmwalk-eval: %s protocol, %d seed(s), %d worker(s)\n",
                  quick ? "quick" : "full", options.seeds, options.workers);
-    result = ev::RunProtocol(
-        options, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
+    result = ev::RunProtocol(options, log);
+    progress.Finish();
     const fs::path dir(out_dir);
     ev::WriteSeries(result, out_dir);
     ev::WriteTextFile((dir / "params.yaml").string(), result.params_yaml);
@@ -288,7 +346,7 @@ int main(int argc, char** argv) {
     if (render) {
       for (const ev::VideoSpec& v : result.videos) {
         const std::string file = "video_" + v.name + ".mp4";
-        std::fprintf(stderr, "  video %s\n", file.c_str());
+        log("video " + file);
         ev::RenderVideo(v, (dir / file).string());
         ctx.videos.push_back(file);
       }
@@ -305,6 +363,7 @@ int main(int argc, char** argv) {
     ev::WriteTextFile((dir / "metrics.json").string(), ev::FormatMetricsJson(result, ctx));
     ev::WriteTextFile((dir / "report.md").string(), ev::FormatReport(result, ctx));
   } catch (const std::exception& e) {
+    progress.Finish();
     std::fprintf(stderr, "lipmwalk-eval: %s\n", e.what());
     return 1;
   }

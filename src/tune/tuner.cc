@@ -14,12 +14,16 @@ namespace {
 
 // A (position, scenario) run as a self-contained eval::RunSpec for the executors (src/exec): the
 // scenario's text with `params` replaced by what MakeRunScenario merges (its own params, then
-// base_params, then the particle). Named by a hash of that text: the same run in another
-// generation, or after a restart, is the same job and is not repeated.
+// base_params, then the particle) and `seed` by the noise seed of --seeds (WithNoiseSeeds). Named
+// by a hash of that text: the same run in another generation, or after a restart, is the same job
+// and is not repeated.
 eval::RunSpec MakeRunSpec(const TuneSpec& spec, int scenario, const Eigen::VectorXd& x) {
   const TuneScenario& s = spec.scenarios.at(static_cast<std::size_t>(scenario));
   YAML::Node root = YAML::Load(s.text);
-  root["params"] = MakeRunScenario(spec, scenario, x).params;
+  const sim::Scenario run_scenario = MakeRunScenario(spec, scenario, x);
+  root["params"] = run_scenario.params;
+  // the noise seed of --seeds K (WithNoiseSeeds), as MakeRunScenario's runs in the threads have it
+  if (s.noise_seed >= 0) root["seed"] = s.noise_seed;
   YAML::Emitter out;
   out << root;
   eval::RunSpec run;
@@ -51,7 +55,10 @@ std::vector<Evaluation> EvaluateGeneration(const TuneSpec& spec,
   // runs: one job per (valid position, scenario), each writing its own slot
   std::vector<std::pair<int, int>> jobs;
   for (int i = 0; i < n_x; ++i) {
-    if (!problems[i].empty()) continue;
+    if (!problems[i].empty()) {
+      eval::NotifyRunsDone(n_s, false);  // the progress counts its runs as done, none ran
+      continue;
+    }
     for (int s = 0; s < n_s; ++s) jobs.emplace_back(i, s);
   }
   std::vector<std::vector<ScenarioRating>> ratings(
@@ -69,6 +76,7 @@ std::vector<Evaluation> EvaluateGeneration(const TuneSpec& spec,
       if (k == unique.size()) unique.push_back(specs[j]);
       slot[j] = k;
     }
+    eval::NotifyRunsDone(static_cast<int>(specs.size() - unique.size()), false);
     const std::vector<eval::RunOutcome> outcomes = eval::RunAll(unique, threads);
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       const auto [i, s] = jobs[j];
@@ -78,6 +86,7 @@ std::vector<Evaluation> EvaluateGeneration(const TuneSpec& spec,
     ParallelFor(static_cast<int>(jobs.size()), threads, [&](int j) {
       const auto [i, s] = jobs[static_cast<std::size_t>(j)];
       ratings[i][s] = RunAndRate(spec, s, xs[i]);
+      eval::NotifyRunsDone(1, true);
     });
   }
   std::vector<Evaluation> out;
@@ -107,6 +116,7 @@ TuneResult RunTune(const TuneSpec& spec, const TuneOptions& options) {
             "not this study's");
       }
       generation = done.evaluations;
+      eval::NotifyRunsDone(static_cast<int>(xs.size() * spec.scenarios.size()), false);
     } else {
       generation = EvaluateGeneration(spec, xs, options.threads);
       if (options.on_rated) options.on_rated(it, xs, generation);
