@@ -82,6 +82,19 @@ observer:                        # paper section 3: CoM observer and pendulum co
   measured_odometry: true        # beyond the paper: odometry takes the step between the soles measured at each support change (false = the commanded steps)
   gyro_odometry: true            # beyond the paper: each step's rotation is the gyro's about the vertical (bias estimated standing; also in open loop; false = the commanded rotation)
 
+reaction:                        # beyond the paper: the fast loop against pushes (doc/engine.md "The fast loop"); part of the closed loop (off with observer.enabled false)
+  step: true                     # the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it
+  threshold_y: 0.025             # [m] lateral capture point deviation (measured minus expected) that starts it
+  threshold_x: 0.060             # [m] forward/backward deviation that starts it
+  step_gain: 1.0                 # [-] landing shift per metre of capture point deviation
+  max_widening: 0.06             # [m] largest outward shift of the landing point (the leg's reach)
+  max_shift_x: 0.04              # [m] largest forward/backward shift of the landing point
+  extra_lift: 0.005              # [m] added lift of a moved swing foot
+  max_progress: 0.95             # [-] no change of the landing point beyond this commanded swing progress
+  velocity_filter: 0.5           # [-] low-pass weight per cycle of the deviation's rate
+  hip_roll_gain: 0.0             # [rad s/rad] hip strategy: both hip rolls get this times the torso roll rate while the capture point leaves over the support foot's outside (0 = off)
+  max_hip_roll: 0.15             # [rad] largest hip roll offset of the hip strategy
+
 stiffness:                       # the Nao's joint stiffness scale, 0..1
   legs: 0.9
   ankles: 0.9

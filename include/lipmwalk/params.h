@@ -161,6 +161,28 @@ struct ObserverParams {
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
+/// Beyond the paper: the fast loop against pushes (src/core/engine/push_reaction.h,
+/// doc/engine.md "The fast loop"). Part of the closed loop: observer.enabled = false switches it
+/// off too. It acts only when the capture point of the measured CoM (not the Kalman estimate, no
+/// observer delay) leaves the expected one by more than a threshold.
+struct ReactionParams {
+  /// The capture step: the running swing's landing point moves with the capture point's
+  /// deviation, and the support change is re-timed by Algorithm 1 for the moved step.
+  bool step = true;
+  double threshold_y = 0.025;    ///< lateral capture point deviation that starts it [m]
+  double threshold_x = 0.060;    ///< forward/backward capture point deviation that starts it [m]
+  double step_gain = 1.0;        ///< landing shift per metre of capture point deviation [-]
+  double max_widening = 0.06;    ///< largest outward shift of the landing point (reach) [m]
+  double max_shift_x = 0.04;     ///< largest forward/backward shift of the landing point [m]
+  double extra_lift = 0.005;     ///< added lift of a moved swing foot at mid-way [m]
+  double max_progress = 0.95;    ///< no change of the landing point beyond this commanded progress
+  double velocity_filter = 0.5;  ///< low-pass weight per cycle of the deviation's rate [-]
+  /// The hip strategy: while the capture point leaves towards the support foot's outside (no
+  /// step can catch it), both hip rolls get this times the torso roll rate [rad s/rad] (0 = off).
+  double hip_roll_gain = 0.0;
+  double max_hip_roll = 0.15;  ///< largest hip roll offset of the hip strategy [rad]
+};
+
 struct StiffnessParams {
   double legs = 0.9;
   double ankles = 0.9;
@@ -198,6 +220,7 @@ struct Params {
   BodyMotionParams body_motion;
   PlannerParams planner;
   ObserverParams observer;
+  ReactionParams reaction;
   StiffnessParams stiffness;
   CalibrationParams calibration;
 };
@@ -295,6 +318,19 @@ void VisitParams(P& p, Visitor&& visit) {
         "rad s/rad");
   visit("observer.measured_odometry", ob.measured_odometry, ParamRange{0, 1}, "-");
   visit("observer.gyro_odometry", ob.gyro_odometry, ParamRange{0, 1}, "-");
+
+  auto& re = p.reaction;
+  visit("reaction.step", re.step, ParamRange{0, 1}, "-");
+  visit("reaction.threshold_y", re.threshold_y, ParamRange{0.0, 0.2}, "m");
+  visit("reaction.threshold_x", re.threshold_x, ParamRange{0.0, 0.3}, "m");
+  visit("reaction.step_gain", re.step_gain, ParamRange{0.0, 3.0}, "-");
+  visit("reaction.max_widening", re.max_widening, ParamRange{0.0, 0.1}, "m");
+  visit("reaction.max_shift_x", re.max_shift_x, ParamRange{0.0, 0.1}, "m");
+  visit("reaction.extra_lift", re.extra_lift, ParamRange{0.0, 0.03}, "m");
+  visit("reaction.max_progress", re.max_progress, ParamRange{0.0, 0.99}, "-");
+  visit("reaction.velocity_filter", re.velocity_filter, ParamRange{0.01, 1.0}, "-");
+  visit("reaction.hip_roll_gain", re.hip_roll_gain, ParamRange{-1.0, 1.0}, "rad s/rad");
+  visit("reaction.max_hip_roll", re.max_hip_roll, ParamRange{0.0, 0.4}, "rad");
 
   auto& sf = p.stiffness;
   visit("stiffness.legs", sf.legs, ParamRange{0.0, 1.0}, "-");

@@ -51,11 +51,37 @@ Pose2 EndToPhaseFrame(const Pose2& X_QendA, double alpha) {
 
 Pose2 PhaseFrameInEndFrame(double alpha) { return {0.0, 0.0, -alpha}; }
 
+SolePose CalcSwingSoleInEndFrame(const Params& params, const PhaseFeet& feet, double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  const SupportLeg swing_leg = OtherLeg(feet.support);
+  // from where it supported the previous phase to where it lands
+  const Pose2 nominal = Compose(Inverse(feet.step), SupportSolePose(params, swing_leg));
+  const Pose2 lift_off{nominal.x + feet.lift_off_shift.x, nominal.y + feet.lift_off_shift.y,
+                       nominal.theta + feet.lift_off_shift.theta};
+  SolePose s;
+  if (!feet.swing) {
+    s.x = lift_off.x;
+    s.y = lift_off.y;
+    s.yaw = lift_off.theta;
+    return s;
+  }
+  const Pose2 landing = Compose(feet.next_step, SupportSolePose(params, swing_leg));
+  s = CalcSwingPose(u, lift_off, landing, feet.step_height, params.swing.lift_outward,
+                    SideSign(swing_leg), feet.sole_pitch, params.swing.move_delay, feet.turn);
+  if (feet.correction.active) {
+    double d[3];
+    EvalSwingCorrection(feet.correction, u, d);
+    s.x += d[0];
+    s.y += d[1];
+    s.z += d[2];
+  }
+  return s;
+}
+
 FeetPoses CalcFeetPoses(const Params& params, const PhaseFeet& feet, double u) {
   u = std::clamp(u, 0.0, 1.0);
   const Eigen::Vector2d c = SupportSolePoint(params, feet.support);
   const double alpha = FrameRotation(feet.step.theta, u);
-  const SupportLeg swing_leg = OtherLeg(feet.support);
 
   SolePose support;
   const Pose2 support_u = EndToPhaseFrame({c.x(), c.y(), 0.0}, alpha);
@@ -63,27 +89,12 @@ FeetPoses CalcFeetPoses(const Params& params, const PhaseFeet& feet, double u) {
   support.y = support_u.y;
   support.yaw = support_u.theta;
 
-  // the swing foot in Q(end): from where it supported the previous phase to where it lands
-  const Pose2 nominal = Compose(Inverse(feet.step), SupportSolePose(params, swing_leg));
-  const Pose2 lift_off{nominal.x + feet.lift_off_shift.x, nominal.y + feet.lift_off_shift.y,
-                       nominal.theta + feet.lift_off_shift.theta};
-  SolePose swing;
-  if (feet.swing) {
-    const Pose2 landing = Compose(feet.next_step, SupportSolePose(params, swing_leg));
-    const SolePose s =
-        CalcSwingPose(u, lift_off, landing, feet.step_height, params.swing.lift_outward,
-                      SideSign(swing_leg), feet.sole_pitch, params.swing.move_delay, feet.turn);
-    const Pose2 mapped = EndToPhaseFrame({s.x, s.y, s.yaw}, alpha);
-    swing = s;
-    swing.x = mapped.x;
-    swing.y = mapped.y;
-    swing.yaw = mapped.theta;
-  } else {
-    const Pose2 mapped = EndToPhaseFrame(lift_off, alpha);
-    swing.x = mapped.x;
-    swing.y = mapped.y;
-    swing.yaw = mapped.theta;
-  }
+  const SolePose s = CalcSwingSoleInEndFrame(params, feet, u);
+  const Pose2 mapped = EndToPhaseFrame({s.x, s.y, s.yaw}, alpha);
+  SolePose swing = s;
+  swing.x = mapped.x;
+  swing.y = mapped.y;
+  swing.yaw = mapped.theta;
   FeetPoses out;
   out.left = feet.support == SupportLeg::kLeft ? support : swing;
   out.right = feet.support == SupportLeg::kLeft ? swing : support;

@@ -93,6 +93,8 @@ struct PhaseFeet {
   /// (RetargetSwing) leaves the foot's current pose unchanged (end frame) [m, m, rad].
   Pose2 lift_off_shift;
   TurnWindow turn;  ///< the share of the phase over which the swing foot turns
+  /// A change of the swing path during the swing (push_reaction.h), end frame; inactive normally.
+  SwingCorrection correction;
 };
 
 /// Changes the landing step of a swing phase at progress u while keeping the swing foot's current
@@ -102,6 +104,10 @@ struct PhaseFeet {
 /// max_progress: late in the swing the foot cannot be redirected without a jump.
 bool RetargetSwing(const Params& params, const Pose2& new_next_step, double u, double max_progress,
                    PhaseFeet* feet);
+
+/// The swing sole at progress u in Q(end) (the frame of next_step), its correction included; the
+/// lift-off pose where the foot does not swing.
+SolePose CalcSwingSoleInEndFrame(const Params& params, const PhaseFeet& feet, double u);
 
 /// Both soles at progress u in Q(u): the support flat at R(α) c with yaw α(u); the swing foot from
 /// its lift-off pose (where it supported the previous phase) to its landing pose, along

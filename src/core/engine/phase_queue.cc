@@ -162,11 +162,13 @@ bool StartWalk(const Params& params, SupportLeg pivot_leg, const Eigen::Vector2d
   PhaseSlot& s0 = queue->slot[0];
   s0.pendulum = plan.current;
   s0.pendulum.t = -params.observer.delay;  // so that the commanded time starts at t_b = 0
-  s0.feet = PhaseFeet{pivot_leg, false, Pose2{}, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}};
+  s0.feet = PhaseFeet{pivot_leg, false,   Pose2{},      Pose2{},          0.0,
+                      0.0,       Pose2{}, TurnWindow{}, SwingCorrection{}};
   s0.duration = duration;
   PhaseSlot& s1 = queue->slot[1];
   s1.pendulum = plan.next;
-  s1.feet = PhaseFeet{OtherLeg(pivot_leg), true, Pose2{}, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}};
+  s1.feet = PhaseFeet{OtherLeg(pivot_leg), true, Pose2{}, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{},
+                      SwingCorrection{}};
   s1.duration = duration;
   queue->count = 2;
   queue->stop_catch_steps = 0;
@@ -195,7 +197,8 @@ Pose2 PlanThirdPhase(const Params& params, const Pose2& step, double duration, b
     plan = PlanWithWidening(pp, s1.pendulum, com.p_QC.x(), com.v_QC.x(), request, 0.04);
   }
   PhaseSlot& s2 = queue->slot[2];
-  s2.feet = PhaseFeet{support2, !stop, step, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}};
+  s2.feet =
+      PhaseFeet{support2, !stop, step, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}, SwingCorrection{}};
   s2.duration = duration;
   queue->count = 3;
   if (plan.status != StepPlanStatus::kOk) {

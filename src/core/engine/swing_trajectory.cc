@@ -63,4 +63,42 @@ SolePose CalcSwingPose(double u, const Pose2& start, const Pose2& target, double
   return p;
 }
 
+void EvalSwingCorrection(const SwingCorrection& c, double u, double offset[3]) {
+  offset[0] = offset[1] = offset[2] = 0.0;
+  if (!c.active || u < c.u0) return;
+  const double L = 1.0 - c.u0;
+  const double s = std::min(1.0, (u - c.u0) / L);
+  const double h00 = (2.0 * s - 3.0) * s * s + 1.0;  // 2s^3 - 3s^2 + 1
+  const double h10 = ((s - 2.0) * s + 1.0) * s;      // s^3 - 2s^2 + s
+  for (int i = 0; i < 3; ++i) offset[i] = h00 * c.p0[i] + h10 * L * c.m0[i];
+  offset[2] += c.lift * LiftProfile(s);
+}
+
+void EvalSwingCorrectionSlope(const SwingCorrection& c, double u, double slope[3]) {
+  slope[0] = slope[1] = slope[2] = 0.0;
+  if (!c.active) return;
+  const double L = 1.0 - c.u0;
+  const double s = std::clamp((u - c.u0) / L, 0.0, 1.0);
+  if (u < c.u0) return;
+  const double d00 = 6.0 * s * (s - 1.0);        // d h00 / ds
+  const double d10 = (3.0 * s - 4.0) * s + 1.0;  // d h10 / ds
+  for (int i = 0; i < 3; ++i) slope[i] = (d00 * c.p0[i]) / L + d10 * c.m0[i];
+  slope[2] += c.lift * kPi * std::sin(2.0 * kPi * s) / L;
+}
+
+SwingCorrection StartSwingCorrection(double u0, const double p_old[3], const double dp_old[3],
+                                     const double b_new[3], const double db_new[3], double rate_old,
+                                     double rate_new, double lift) {
+  SwingCorrection c;
+  if (!(u0 < 1.0) || !(rate_old > 0.0) || !(rate_new > 0.0)) return c;
+  c.active = true;
+  c.u0 = std::max(0.0, u0);
+  for (int i = 0; i < 3; ++i) {
+    c.p0[i] = p_old[i] - b_new[i];
+    c.m0[i] = dp_old[i] * rate_old / rate_new - db_new[i];
+  }
+  c.lift = lift;
+  return c;
+}
+
 }  // namespace lipmwalk::engine

@@ -64,4 +64,34 @@ SolePose CalcSwingPose(double u, const Pose2& start, const Pose2& target, double
                        double outward, double outward_sign, double pitch, double move_delay,
                        const TurnWindow& turn);
 
+/// A change of the swing foot's path during the swing (beyond the paper: the capture step of
+/// push_reaction.h). Added to the path in the phase's end frame from u0 on: a cubic Hermite
+/// offset h(σ), σ = (u − u0) / (1 − u0), from p0 with slope m0 (per unit of u) at u0 to zero
+/// offset and zero slope at u = 1, plus an extra lift `lift` LiftProfile(σ). So the foot lands
+/// where the (new) path lands, with zero velocity, and, with p0 and m0 from StartSwingCorrection,
+/// position and velocity are continuous at the change.
+struct SwingCorrection {
+  bool active = false;
+  double u0 = 0.0;                 ///< progress where it begins [-], < 1
+  double p0[3] = {0.0, 0.0, 0.0};  ///< offset at u0 (x, y, z) [m]
+  double m0[3] = {0.0, 0.0, 0.0};  ///< d offset / du at u0 [m]
+  double lift = 0.0;               ///< extra lift at σ = 1/2 [m]
+};
+
+/// The offset (x, y, z) of a correction at progress u [m]; zeros when inactive or u < u0.
+void EvalSwingCorrection(const SwingCorrection& c, double u, double offset[3]);
+/// d offset / du of a correction at progress u (x, y, z) [m]; zeros when inactive.
+void EvalSwingCorrectionSlope(const SwingCorrection& c, double u, double slope[3]);
+
+/// The correction that joins a new swing path to the old one at progress u0 < 1 without a jump in
+/// position or velocity, when the path changes (its landing point) and the phase's progress rate
+/// du/dt changes from rate_old to rate_new (a re-timed support change):
+///   p0 = P_old(u0) − B_new(u0),  m0 = P_old'(u0) rate_old / rate_new − B_new'(u0),
+/// P_old the old path including its correction, B_new the new path without one (positions and
+/// slopes per unit of u, x y z) [m]. `lift` is the added lift. Returns an inactive correction when
+/// u0 >= 1 or a rate is not positive.
+SwingCorrection StartSwingCorrection(double u0, const double p_old[3], const double dp_old[3],
+                                     const double b_new[3], const double db_new[3], double rate_old,
+                                     double rate_new, double lift);
+
 }  // namespace lipmwalk::engine

@@ -13,6 +13,7 @@
 #include "core/engine/gait_geometry.h"
 #include "core/engine/phase_queue.h"
 #include "core/engine/posture.h"
+#include "core/engine/push_reaction.h"
 #include "core/engine/request_check.h"
 #include "core/engine/sense.h"
 #include "core/engine/stability.h"
@@ -108,6 +109,7 @@ struct WalkingEngine::Impl {
     gyro_yaw = observer::GyroYawState{};
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
+    reaction = engine::PushReactionState{};
     commanded_phase_id = 0;
     phase_id = 0;
   }
@@ -450,6 +452,15 @@ struct WalkingEngine::Impl {
       debug.com_estimated = debug.com_expected;
     }
 
+    // beyond the paper: the fast loop, a capture step within the running swing (push_reaction.h)
+    if (params.observer.enabled && queue.count > 0) {
+      const Eigen::Vector2d bias =
+          params.observer.bias_time_constant > 0.0 ? innovation_bias : Eigen::Vector2d::Zero();
+      const Eigen::Vector2d e(debug.com_measured[0] - debug.com_expected[0] - bias.x(),
+                              debug.com_measured[1] - debug.com_expected[1] - bias.y());
+      engine::ReactToPush(params, e, measurement_ok, phase_id, &queue, &reaction);
+    }
+
     // plan: once the commanded time passes the support change, the step after it is needed
     const double delay = params.observer.delay;
     if (queue.count == 2 && queue.slot[0].pendulum.type != PhaseType::kStop &&
@@ -534,6 +545,15 @@ struct WalkingEngine::Impl {
       const Joint ar = left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll;
       q[Index(ap)] += params.observer.gyro_ankle_pitch_gain * sensors.gyroscope[1];
       q[Index(ar)] += params.observer.gyro_ankle_roll_gain * sensors.gyroscope[0];
+      body::ClampToLimits(model, &q);
+    }
+    // beyond the paper: the fast loop's hip strategy (push_reaction.h)
+    if (params.observer.enabled && queue.count > 0 && params.reaction.hip_roll_gain != 0.0) {
+      const double hip = engine::HipRollOffset(
+          params.reaction, engine::SideSign(queue.slot[0].pendulum.support), sensors.gyroscope[0],
+          sensors.imu_valid && queue.slot[0].pendulum.type == PhaseType::kWalk, &reaction);
+      q[Index(Joint::kLHipRoll)] += hip;
+      q[Index(Joint::kRHipRoll)] += hip;
       body::ClampToLimits(model, &q);
     }
     // safety: no joint target moves faster than its motor's no-load speed
@@ -670,6 +690,7 @@ struct WalkingEngine::Impl {
   double commanded_pitch = 0.0;
   Eigen::Vector3d p_FT = Eigen::Vector3d::Zero();             // torso in the commanded frame [m]
   Eigen::Vector2d innovation_bias = Eigen::Vector2d::Zero();  // constant part of x_m - x_e [m]
+  engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
   bool p_FT_valid = false;
   int phase_id = 0;            // increments at each support change of the in-sync phase
   int commanded_phase_id = 0;  // phase the last commanded posture was in

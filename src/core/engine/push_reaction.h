@@ -1,0 +1,90 @@
+// The fast loop against pushes (beyond the paper; issue 12, doc/engine.md "The fast loop").
+//
+// Why: the paper's correction (observe, refit, re-time) acts through a Kalman filter whose gains
+// move the estimate by at most a millimetre per cycle, and it changes the next phase only; a push
+// lands the running swing foot where it was planned before the estimate has moved (doc/balance.md,
+// "Why the closed loop holds no larger push"). This module reads the deviation of the *measured*
+// CoM (joint angles and torso tilt, no filter, no waiting for observer.delay) from the expected
+// one every cycle and acts within the swing that is running:
+//
+//   - the deviation e = x_m − x_e − bias (Q of the in-sync phase) [m] and its rate ė, low-passed
+//     (reaction.velocity_filter), give the deviation of the capture point
+//       ξ = e + ė / k,   k = sqrt(g / h) the pendulum constant (Q axes x, y) [m];
+//   - the capture step: when ξ leaves by more than reaction.threshold_y sideways towards the
+//     swing foot's side (or reaction.threshold_x forward/backward), the running swing's landing
+//     point moves by reaction.step_gain ξ (outwards at most reaction.max_widening, never inwards:
+//     the feet would collide; forward/backward at most reaction.max_shift_x), the support change
+//     is re-timed by Algorithm 1 for the moved step (engine::ReplanSuccessor: the wider step lands
+//     later, which gives the foot the time to get there), the phase's progress rate changes so
+//     that the commanded progress does not jump, and the swing path is joined to the new one by
+//     a SwingCorrection (swing_trajectory.h: position and velocity continuous). The phases after
+//     it are planned from the moved step (the capture steps), the planner goes on from there;
+//   - the hip strategy: when ξ leaves towards the support foot's outside (the foot being tipped
+//     over cannot step; the swing foot on the other side cannot reach), both hip rolls get
+//     reaction.hip_roll_gain times the torso's roll rate (at most reaction.max_hip_roll), fading
+//     out (×0.8 per cycle) when ξ is back.
+//
+// Everything here is allocation-free and noexcept, and knows nothing of the simulated robot.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/engine/phase_queue.h"
+#include "lipmwalk/params.h"
+
+namespace lipmwalk::engine {
+
+struct PushReactionState {
+  Eigen::Vector2d e = Eigen::Vector2d::Zero();        ///< last deviation x_m − x_e − bias [m]
+  Eigen::Vector2d e_rate = Eigen::Vector2d::Zero();   ///< its low-passed rate [m/s]
+  Eigen::Vector2d xi = Eigen::Vector2d::Zero();       ///< capture point deviation [m]
+  bool have_last = false;                             ///< e holds a sample of the walk
+  int phase_id = -1;                                  ///< the phase `applied` belongs to
+  Eigen::Vector2d applied = Eigen::Vector2d::Zero();  ///< landing shift taken in it [m]
+  int reactions = 0;      ///< capture step changes since the walk began (for tests, the log)
+  double hip_roll = 0.0;  ///< the hip strategy's current offset [rad]
+};
+
+/// The capture point's deviation ξ = e + ė / k per axis [m] (k > 0 per axis [1/s]).
+Eigen::Vector2d CapturePointDeviation(const Eigen::Vector2d& e, const Eigen::Vector2d& e_rate,
+                                      const Eigen::Vector2d& k);
+
+/// One cycle of the deviation's rate: ė ← ė + alpha ((e − e_last) / dt − ė). An invalid sample
+/// (no walk, a sensor fault) forgets the last one and the rate.
+void UpdateDeviation(const Eigen::Vector2d& e, double dt, double alpha, bool valid,
+                     PushReactionState* state);
+
+/// The landing shift (x, y, the walking frame) the capture step wants for the capture point
+/// deviation xi, with swing_sign +1 for a left swing foot, −1 for a right one: sideways
+/// step_gain ξ_y when ξ_y leaves towards the swing side by more than threshold_y (at most
+/// max_widening), else 0 (inwards the feet would collide); forward/backward step_gain ξ_x beyond
+/// threshold_x, within ±max_shift_x [m].
+Eigen::Vector2d WantedLandingShift(const ReactionParams& params, const Eigen::Vector2d& xi,
+                                   double swing_sign);
+
+/// The swing foot's path in its end frame at progress u and its slope d/du (x, y, z) [m].
+void SwingPathAndSlope(const Params& params, const PhaseFeet& feet, double u, double p[3],
+                       double dp[3]);
+
+/// The capture step for the in-sync phase (slot 0): moves its landing point to `shift` (x, y)
+/// from the planned one (`already` is what an earlier change of this phase moved it by) at the
+/// commanded progress u0 = progress at t + observer.delay, re-times the support change and joins
+/// the swing path (see the file comment). Returns false, the queue unchanged, when slot 0 is no
+/// walk phase with a walk phase after it, the commanded time is past u0 > reaction.max_progress
+/// or the support change, or no plan is found for the moved step.
+bool MoveLandingPoint(const Params& params, const Eigen::Vector2d& shift,
+                      const Eigen::Vector2d& already, double extra_lift, PhaseQueue* queue);
+
+/// One cycle of the fast loop's capture step: the deviation `e` (x_m − x_e − bias in Q of slot
+/// 0, valid = a walk phase with a good measurement), the in-sync phase's id (phase_id of the
+/// engine). Moves the landing point when the wanted shift grows by 5 mm or more over what this
+/// phase already took (never back). Returns true when it changed the queue.
+bool ReactToPush(const Params& params, const Eigen::Vector2d& e, bool valid, int phase_id,
+                 PhaseQueue* queue, PushReactionState* state);
+
+/// The hip strategy's offset for both hip rolls this cycle [rad] (see the file comment):
+/// roll_rate the torso's roll rate [rad/s]; support_sign +1 for the left support foot.
+double HipRollOffset(const ReactionParams& params, double support_sign, double roll_rate,
+                     bool valid, PushReactionState* state);
+
+}  // namespace lipmwalk::engine
