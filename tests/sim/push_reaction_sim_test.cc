@@ -1,0 +1,72 @@
+// The fast loop's capture step (src/core/engine/push_reaction.h) on the simulated Nao (label
+// sim, about 2 s): a lateral push that the closed loop without it does not hold is held with it,
+// the swing foot landing wider than the gait's own stance.
+//
+// The impulse is from the bisection of doc/balance.md ("The fast loop, measured"): nominal robot,
+// seed 1, stepping on the spot, a push of 0.1 s towards +y at phase 0.2 of a right support phase
+// (the left foot swinging), closed loop. Held with reaction.step off: 3.31 N s (3.38 fell);
+// with it on: 3.44 N s (3.50 fell). 3.40 N s lies between (checked directly: 3.38, 3.40 and 3.42
+// fall without it and are held with it); the margin is one bisection step, what the mechanism
+// gains here, not more.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "common/temp_dir.h"
+#include "log_columns.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+
+namespace lipmwalk::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using lipmwalk::testing::TempDir;
+using Log = lipmwalk::sim::testing::LogColumns;
+
+constexpr double kImpulseNs = 3.40;
+
+Log RunPush(bool reaction, const TempDir& dir, RunResult* result) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
+                         "closed_loop: true\n"
+                         "params: {reaction: {step: "
+                      << (reaction ? "true" : "false")
+                      << "}}\n"
+                         "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
+                         "pushes:\n  - {t: 6, impulse_Ns: [0, "
+                      << kImpulseNs << ", 0], duration_s: 0.1, at_support: right, at_phase: 0.2}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  *result = RunScenario(LoadScenario(file.string()), o);
+  return Log(dir.path / "out" / "log.csv");
+}
+
+GTEST_TEST(PushReactionSimTest, CaptureStepHoldsAPushTheClosedLoopWithoutItDoesNot) {
+  const TempDir dir_off("push_off"), dir_on("push_on");
+  RunResult off, on;
+  RunPush(false, dir_off, &off);
+  const Log log = RunPush(true, dir_on, &on);
+  EXPECT_TRUE(off.fell) << "reaction.step off should not hold " << kImpulseNs << " N s";
+  EXPECT_FALSE(on.fell) << "reaction.step on should hold " << kImpulseNs << " N s";
+  // the left foot landed wider than the stance (feet 0.10 m apart, at most 0.103 m measured
+  // before the push): the capture step, not luck
+  const std::vector<double> t = log.Column("time");
+  const std::vector<double> ly = log.Column("gt_left_sole_y"), ry = log.Column("gt_right_sole_y");
+  double before = 0.0, after = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] > 5.0 && t[k] < 6.0) before = std::max(before, ly[k] - ry[k]);
+    if (t[k] > 6.0 && t[k] < 7.5) after = std::max(after, ly[k] - ry[k]);
+  }
+  std::printf("feet apart: %.3f m before the push, %.3f m after it\n", before, after);
+  EXPECT_GT(after, before + 0.02);
+}
+
+}  // namespace
+}  // namespace lipmwalk::sim
