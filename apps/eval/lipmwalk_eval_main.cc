@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
   int seeds = 0;    // 0: the mode's default
   int robots = -1;  // -1: the single nominal robot
   bool sensitivity = false, no_game_half = false;
-  bool balance = false;  // --balance: src/eval/balance_protocol.h
+  bool balance = false;      // --balance: src/eval/balance_protocol.h
+  bool pushes_only = false;  // --pushes-only: the balance mode's pushes alone
   std::string out_dir;
   std::vector<std::string> param_files;
   std::string command = "lipmwalk-eval";
@@ -215,6 +216,10 @@ int main(int argc, char** argv) {
                "doc/balance.md)")
       ->excludes("--sensitivity")
       ->excludes(video_opt);
+  app.add_flag(
+         "--pushes-only", pushes_only,
+         "With --balance: the pushes alone (no calibration, divergence, tracking, ramps, CoM)")
+      ->needs("--balance");
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
@@ -247,7 +252,7 @@ int main(int argc, char** argv) {
   }
   if (balance) {
     return ev::RunBalanceMode(robots >= 0 ? robots : 8, seeds, quick, jobs, param_files, out_dir,
-                              command, ev::GitCommit(SourceDir()));
+                              command, ev::GitCommit(SourceDir()), pushes_only);
   }
   const bool render = video < 0 ? !quick && robots < 0 && !sensitivity : video == 1;
 

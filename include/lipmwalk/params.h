@@ -169,6 +169,9 @@ struct ReactionParams {
   /// The capture step: the running swing's landing point moves with the capture point's
   /// deviation, and the support change is re-timed by Algorithm 1 for the moved step.
   bool step = true;
+  /// The capture step forward/backward too (off: measured no gain on pushes, and at 0.30 m/s
+  /// the walk's own x deviation starts it: 0.196 instead of 0.355 m/s, doc/balance.md).
+  bool step_x = false;
   double threshold_y = 0.025;    ///< lateral capture point deviation that starts it [m]
   double threshold_x = 0.060;    ///< forward/backward capture point deviation that starts it [m]
   double step_gain = 1.0;        ///< landing shift per metre of capture point deviation [-]
@@ -321,6 +324,7 @@ void VisitParams(P& p, Visitor&& visit) {
 
   auto& re = p.reaction;
   visit("reaction.step", re.step, ParamRange{0, 1}, "-");
+  visit("reaction.step_x", re.step_x, ParamRange{0, 1}, "-");
   visit("reaction.threshold_y", re.threshold_y, ParamRange{0.0, 0.2}, "m");
   visit("reaction.threshold_x", re.threshold_x, ParamRange{0.0, 0.3}, "m");
   visit("reaction.step_gain", re.step_gain, ParamRange{0.0, 3.0}, "-");

@@ -316,6 +316,16 @@ BalanceOptions BalanceOptions::Quick() {
   return o;
 }
 
+BalanceOptions BalanceOptions::PushesOnly() const {
+  BalanceOptions o = *this;
+  o.calibration = false;
+  o.divergence = false;
+  o.tracking = false;
+  o.ramps.fill(false);
+  o.com = false;
+  return o;
+}
+
 // --- logic ---
 
 double BalancePushSearch::Held() const {
@@ -1255,12 +1265,13 @@ std::string FormatFig10Svg(const std::vector<SeriesSample>& s, double push_t, do
 
 int RunBalanceMode(int random_robots, int seeds, bool quick, int jobs,
                    const std::vector<std::string>& param_files, const std::string& out_dir,
-                   const std::string& command, const std::string& commit) {
+                   const std::string& command, const std::string& commit, bool pushes_only) {
   namespace fs = std::filesystem;
   try {
     const std::vector<PopulationRobot> robots =
         BuildPopulation(std::max(0, random_robots), sim::DefaultProfileDir());
     BalanceOptions o = quick ? BalanceOptions::Quick() : BalanceOptions::Full();
+    if (pushes_only) o = o.PushesOnly();
     if (seeds > 0) o.seeds = seeds;
     if (jobs > 0) o.workers = jobs;
     o.param_files = param_files;

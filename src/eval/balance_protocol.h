@@ -155,6 +155,9 @@ struct BalanceOptions {
   /// 1 seed; pushes at phase 0.5 only, from 1 N s, 2 bisection steps, 3 s walk-in and 3 s after;
   /// calibration and divergence on the nominal robot only; ramp steps 0.04 m/s and 20 deg/s.
   static BalanceOptions Quick();
+  /// These options with the pushes only (`--pushes-only`): no calibration, divergence, tracking,
+  /// ramps or CoM runs.
+  BalanceOptions PushesOnly() const;
 };
 
 /// One push search: a robot, a loop, a gait, a direction, a support leg and a phase.
@@ -318,8 +321,9 @@ std::string FormatFig10Svg(const std::vector<SeriesSample>& series, double push_
 
 /// `lipmwalk-eval --balance`: builds the population, runs, writes DIR/metrics.json, report.md,
 /// fig10_push.svg and series/fig10_push.csv. Returns the exit status (0 done, 1 a run failed).
+/// pushes_only: BalanceOptions::PushesOnly.
 int RunBalanceMode(int random_robots, int seeds, bool quick, int jobs,
                    const std::vector<std::string>& param_files, const std::string& out_dir,
-                   const std::string& command, const std::string& commit);
+                   const std::string& command, const std::string& commit, bool pushes_only = false);
 
 }  // namespace lipmwalk::eval

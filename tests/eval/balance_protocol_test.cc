@@ -37,6 +37,26 @@ std::vector<int> Runs(std::initializer_list<std::pair<int, int>> runs) {
   return legs;
 }
 
+TEST(BalanceOptions, PushesOnlyKeepsThePushesAndDropsTheRest) {
+  const BalanceOptions q = BalanceOptions::Quick();
+  const BalanceOptions p = q.PushesOnly();
+  EXPECT_FALSE(p.calibration);
+  EXPECT_FALSE(p.divergence);
+  EXPECT_FALSE(p.tracking);
+  EXPECT_FALSE(p.com);
+  for (bool ramp : p.ramps) EXPECT_FALSE(ramp);
+  // the pushes as the quick protocol has them
+  EXPECT_EQ(p.quick, q.quick);
+  EXPECT_EQ(p.seeds, q.seeds);
+  EXPECT_EQ(p.push_phases, q.push_phases);
+  EXPECT_EQ(p.push_legs, q.push_legs);
+  EXPECT_EQ(p.push_dirs, q.push_dirs);
+  EXPECT_EQ(p.push_speeds, q.push_speeds);
+  EXPECT_EQ(p.push_bisection_steps, q.push_bisection_steps);
+  EXPECT_EQ(p.push_walk_in_s, q.push_walk_in_s);
+  EXPECT_TRUE(q.calibration && q.divergence && q.tracking && q.com);  // the source is unchanged
+}
+
 TEST(MeasuredPhase, FractionOfTheSupportRunAtThePushTime) {
   // left cycles 0..19, right 20..39 (phase from t = 0.24 to 0.48), left 40..59
   const std::vector<SeriesSample> s = Series(Runs({{1, 20}, {2, 20}, {1, 20}}));

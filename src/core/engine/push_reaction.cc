@@ -47,7 +47,7 @@ Eigen::Vector2d WantedLandingShift(const ReactionParams& params, const Eigen::Ve
   if (outward > params.threshold_y) {
     shift.y() = swing_sign * std::min(params.step_gain * outward, params.max_widening);
   }
-  if (std::abs(xi.x()) > params.threshold_x) {
+  if (params.step_x && std::abs(xi.x()) > params.threshold_x) {
     shift.x() = std::clamp(params.step_gain * xi.x(), -params.max_shift_x, params.max_shift_x);
   }
   return shift;

@@ -11,14 +11,15 @@
 //     (reaction.velocity_filter), give the deviation of the capture point
 //       ξ = e + ė / k,   k = sqrt(g / h) the pendulum constant (Q axes x, y) [m];
 //   - the capture step: when ξ leaves by more than reaction.threshold_y sideways towards the
-//     swing foot's side (or reaction.threshold_x forward/backward), the running swing's landing
-//     point moves by reaction.step_gain ξ (outwards at most reaction.max_widening, never inwards:
-//     the feet would collide; forward/backward at most reaction.max_shift_x), the support change
-//     is re-timed by Algorithm 1 for the moved step (engine::ReplanSuccessor: the wider step lands
-//     later, which gives the foot the time to get there), the phase's progress rate changes so
-//     that the commanded progress does not jump, and the swing path is joined to the new one by
-//     a SwingCorrection (swing_trajectory.h: position and velocity continuous). The phases after
-//     it are planned from the moved step (the capture steps), the planner goes on from there;
+//     swing foot's side (with reaction.step_x: reaction.threshold_x forward/backward), the landing
+//     point of the running swing moves by reaction.step_gain ξ (outwards at most
+//     reaction.max_widening, never inwards: the feet would collide; forward/backward at most
+//     reaction.max_shift_x), the support change is re-timed by Algorithm 1 for the moved step
+//     (engine::ReplanSuccessor: the wider step lands later, which gives the foot the time to get
+//     there), the phase's progress rate changes so that the commanded progress does not jump, and
+//     the swing path is joined to the new one by a SwingCorrection (swing_trajectory.h: position
+//     and velocity continuous). The phases after it are planned from the moved step (the capture
+//     steps), the planner goes on from there;
 //   - the hip strategy: when ξ leaves towards the support foot's outside (the foot being tipped
 //     over cannot step; the swing foot on the other side cannot reach), both hip rolls get
 //     reaction.hip_roll_gain times the torso's roll rate (at most reaction.max_hip_roll), fading
@@ -57,8 +58,8 @@ void UpdateDeviation(const Eigen::Vector2d& e, double dt, double alpha, bool val
 /// The landing shift (x, y, the walking frame) the capture step wants for the capture point
 /// deviation xi, with swing_sign +1 for a left swing foot, −1 for a right one: sideways
 /// step_gain ξ_y when ξ_y leaves towards the swing side by more than threshold_y (at most
-/// max_widening), else 0 (inwards the feet would collide); forward/backward step_gain ξ_x beyond
-/// threshold_x, within ±max_shift_x [m].
+/// max_widening), else 0 (inwards the feet would collide); forward/backward (with step_x)
+/// step_gain ξ_x beyond threshold_x, within ±max_shift_x [m].
 Eigen::Vector2d WantedLandingShift(const ReactionParams& params, const Eigen::Vector2d& xi,
                                    double swing_sign);
 

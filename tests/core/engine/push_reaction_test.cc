@@ -56,6 +56,9 @@ GTEST_TEST(PushReactionTest, LandingShiftOutwardsOnlyBeyondTheThresholdWithinThe
   p.step_gain = 1.0;
   p.max_widening = 0.06;
   p.max_shift_x = 0.04;
+  p.step_x = false;
+  EXPECT_EQ(WantedLandingShift(p, {0.07, 0.0}, 1.0).norm(), 0.0);  // forward/backward off
+  p.step_x = true;
   const double left = 1.0, right = -1.0;
   EXPECT_EQ(WantedLandingShift(p, {0.0, 0.024}, left).norm(), 0.0);  // below the threshold
   EXPECT_NEAR(WantedLandingShift(p, {0.0, 0.030}, left).y(), 0.030, kExact);
