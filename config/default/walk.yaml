@@ -83,9 +83,9 @@ observer:                        # paper section 3: CoM observer and pendulum co
   gyro_odometry: true            # beyond the paper: each step's rotation is the gyro's about the vertical (bias estimated standing; also in open loop; false = the commanded rotation)
 
 reaction:                        # beyond the paper: the fast loop against pushes (doc/engine.md "The fast loop"); part of the closed loop (off with observer.enabled false)
-  step: true                     # the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it
+  step: false                    # off by default (the weak_knees profile falls walking backward-left with it, doc/balance.md); the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it
   step_x: false                  # the capture step forward/backward too (off: no gain measured on pushes, and the walk's own x deviation at 0.30 m/s starts it, slowing the walk)
-  threshold_y: 0.025             # [m] lateral capture point deviation (measured minus expected) that starts it
+  threshold_y: 0.035             # [m] lateral capture point deviation (measured minus expected) that starts it
   threshold_x: 0.060             # [m] forward/backward deviation that starts it
   step_gain: 1.0                 # [-] landing shift per metre of capture point deviation
   max_widening: 0.06             # [m] largest outward shift of the landing point (the leg's reach)

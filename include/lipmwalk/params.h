@@ -167,12 +167,14 @@ struct ObserverParams {
 /// observer delay) leaves the expected one by more than a threshold.
 struct ReactionParams {
   /// The capture step: the running swing's landing point moves with the capture point's
-  /// deviation, and the support change is re-timed by Algorithm 1 for the moved step.
-  bool step = true;
+  /// deviation, and the support change is re-timed by Algorithm 1 for the moved step. Off by
+  /// default: it holds slightly larger pushes on the nominal robot, but the weak_knees profile
+  /// walking backward-left falls with it (thresholds 25-45 mm; doc/balance.md).
+  bool step = false;
   /// The capture step forward/backward too (off: measured no gain on pushes, and at 0.30 m/s
   /// the walk's own x deviation starts it: 0.196 instead of 0.355 m/s, doc/balance.md).
   bool step_x = false;
-  double threshold_y = 0.025;    ///< lateral capture point deviation that starts it [m]
+  double threshold_y = 0.035;    ///< lateral capture point deviation that starts it [m]
   double threshold_x = 0.060;    ///< forward/backward capture point deviation that starts it [m]
   double step_gain = 1.0;        ///< landing shift per metre of capture point deviation [-]
   double max_widening = 0.06;    ///< largest outward shift of the landing point (reach) [m]

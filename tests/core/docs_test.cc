@@ -128,7 +128,7 @@ GTEST_TEST(DocsTest, DocumentsNameOnlyExistingParameterKeys) {
   ASSERT_GT(keys.size(), 50u);
   // section.key, not part of a path or a longer name; a trailing * names a family of keys
   const std::regex key_pattern(
-      R"((^|[^A-Za-z0-9_./])(pendulum|stance|swing|body_motion|planner|observer|stiffness)\.([a-z_]+)(\*?))");
+      R"((^|[^A-Za-z0-9_./])(pendulum|stance|swing|body_motion|planner|observer|reaction|stiffness)\.([a-z_]+)(\*?))");
   const std::set<std::string> file_extensions = {"h", "cc", "md", "yaml"};
   int named = 0;
   for (const fs::path& path : Documents()) {

@@ -7,7 +7,9 @@
 // (the left foot swinging), closed loop. Held with reaction.step off: 3.31 N s (3.38 fell);
 // with it on: 3.44 N s (3.50 fell). 3.40 N s lies between (checked directly: 3.38, 3.40 and 3.42
 // fall without it and are held with it); the margin is one bisection step, what the mechanism
-// gains here, not more.
+// gains here, not more. Measured with reaction.threshold_y 25 mm; the 35 mm default gives the
+// same held impulses (3.44 N s on, 12 cases alike). reaction.step is off by default (a walk of the
+// weak_knees profile falls with it, doc/balance.md): the test switches it on and off itself.
 #include <gtest/gtest.h>
 
 #include <algorithm>

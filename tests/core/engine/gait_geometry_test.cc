@@ -40,9 +40,10 @@ GTEST_TEST(GaitGeometryTest, FeetAreContinuousAcrossSupportChangesWithTurning) {
   Pose2 step = w.RandomStep();
   for (int n = 0; n < 200; ++n) {
     const Pose2 next_step = w.RandomStep();
-    PhaseFeet f{support, true, step, next_step, 0.02, 0.0, Pose2{}, TurnWindow{}};
-    PhaseFeet g{OtherLeg(support), true,        next_step, w.RandomStep(), 0.02, 0.0,
-                Pose2{},           TurnWindow{}};
+    PhaseFeet f{support, true,    step,         next_step,        0.02,
+                0.0,     Pose2{}, TurnWindow{}, SwingCorrection{}};
+    PhaseFeet g{OtherLeg(support), true,         next_step,        w.RandomStep(), 0.02, 0.0,
+                Pose2{},           TurnWindow{}, SwingCorrection{}};
     const FeetPoses end = CalcFeetPoses(w.params, f, 1.0);
     const FeetPoses start = CalcFeetPoses(w.params, g, 0.0);
     const Eigen::Vector2d s = EffectiveStep(next_step);
@@ -81,7 +82,8 @@ GTEST_TEST(GaitGeometryTest, MeasuredStepInvertsTheFootPlacement) {
   for (SupportLeg support : {SupportLeg::kLeft, SupportLeg::kRight}) {
     for (int n = 0; n < 100; ++n) {
       const Pose2 next_step = w.RandomStep();
-      const PhaseFeet f{support, true, w.RandomStep(), next_step, 0.02, 0.0, Pose2{}, TurnWindow{}};
+      const PhaseFeet f{support, true,    w.RandomStep(), next_step,        0.02,
+                        0.0,     Pose2{}, TurnWindow{},   SwingCorrection{}};
       const FeetPoses end = CalcFeetPoses(w.params, f, 1.0);
       const Pose2 X_LR = Compose(Inverse(ToPose2(end.left)), ToPose2(end.right));
       ExpectPoseNear(CalcMeasuredStep(w.params, support, X_LR), next_step, 1e-12, "step");
@@ -142,8 +144,10 @@ GTEST_TEST(GaitGeometryTest, EffectiveStepConnectsEndAndStartFrames) {
 GTEST_TEST(GaitGeometryTest, RobotFrameIsContinuous) {
   Walk w;
   const Pose2 step = w.RandomStep(), next = w.RandomStep(), after = w.RandomStep();
-  const PhaseFeet f{SupportLeg::kRight, true, step, next, 0.02, 0.0, Pose2{}, TurnWindow{}};
-  const PhaseFeet g{SupportLeg::kLeft, true, next, after, 0.02, 0.0, Pose2{}, TurnWindow{}};
+  const PhaseFeet f{SupportLeg::kRight, true, step, next, 0.02, 0.0, Pose2{}, TurnWindow{},
+                    SwingCorrection{}};
+  const PhaseFeet g{SupportLeg::kLeft, true, next, after, 0.02, 0.0, Pose2{}, TurnWindow{},
+                    SwingCorrection{}};
   const Pose2 end = CalcRobotFrameInEndFrame(f, 1.0);
   // g's start, in f's end frame: Q_{N+1}(end) = f.end ∘ next
   const Pose2 start = Compose(next, CalcRobotFrameInEndFrame(g, 0.0));
@@ -155,7 +159,8 @@ GTEST_TEST(GaitGeometryTest, RobotFrameIsContinuous) {
 
 GTEST_TEST(GaitGeometryTest, StartAndStopPhasesKeepBothFeetDown) {
   Params p;
-  const PhaseFeet f{SupportLeg::kLeft, false, Pose2{}, Pose2{}, 0.02, 0.0, Pose2{}, TurnWindow{}};
+  const PhaseFeet f{SupportLeg::kLeft, false,        Pose2{},          Pose2{}, 0.02, 0.0,
+                    Pose2{},           TurnWindow{}, SwingCorrection{}};
   for (double u : {0.0, 0.5, 1.0}) {
     const FeetPoses feet = CalcFeetPoses(p, f, u);
     EXPECT_EQ(feet.left.z, 0.0);

@@ -210,7 +210,8 @@ GTEST_TEST(PushReactionTest, NoMoveLateInTheSwingOrWithoutAWalkPhase) {
 }
 
 GTEST_TEST(PushReactionTest, ReactsOnceTheCapturePointLeavesAndNeverMovesBack) {
-  const Params params;
+  Params params;
+  params.reaction.step = true;  // off by default (doc/balance.md)
   PhaseQueue q = SpotQueue(params, 0.2);
   PushReactionState s;
   const int id = 7;
