@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
   int seeds = 0;    // 0: the mode's default
   int robots = -1;  // -1: the single nominal robot
   bool sensitivity = false, no_game_half = false;
-  bool balance = false;  // --balance: src/eval/balance_protocol.h
+  bool balance = false;      // --balance: src/eval/balance_protocol.h
+  bool pushes_only = false;  // --pushes-only: the balance mode's pushes alone
   std::string out_dir;
   std::vector<std::string> param_files;
   std::vector<std::string> compare_dirs;  // --compare: src/eval/ablation.h
@@ -234,6 +235,10 @@ int main(int argc, char** argv) {
                  "DIR/ablation.md (each metric's median and 95 % interval over the seeds, and "
                  "whether it differs from the baseline beyond noise). Runs nothing")
       ->type_name("DIR...");
+  app.add_flag(
+         "--pushes-only", pushes_only,
+         "With --balance: the pushes alone (no calibration, divergence, tracking, ramps, CoM)")
+      ->needs("--balance");
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
@@ -290,7 +295,7 @@ int main(int argc, char** argv) {
   }
   if (balance) {
     return ev::RunBalanceMode(robots >= 0 ? robots : 8, seeds, quick, jobs, param_files, out_dir,
-                              command, ev::GitCommit(SourceDir()));
+                              command, ev::GitCommit(SourceDir()), pushes_only);
   }
   const bool render = video < 0 ? !quick && robots < 0 && !sensitivity : video == 1;
 
