@@ -104,6 +104,22 @@ struct MotionOutput {
   LolaJointArray stiffness{};     ///< 0..1, LoLA order
   Pose2 odometry_delta;           ///< motion of the robot's walking frame since the last cycle
   Pose2 odometry;                 ///< accumulated pose of the walking frame in the odometry frame
+  /// Covariance of odometry_delta (x, y, θ in the walking frame of the last cycle), row-major 3x3
+  /// [m², m rad, rad²]: the in-sync step's modelled covariance times the share of the step this
+  /// cycle walked (the cycles of a step add up to its covariance; 0 standing). The model:
+  /// core/odometry/odometry_model.h, its check against the simulator: doc/odometry.md.
+  std::array<double, 9> odometry_delta_covariance{};
+  /// Covariance of `odometry` in the odometry frame (x, y, θ), row-major 3x3, accumulated over the
+  /// steps executed since construction or Reset() (updated at each support change) [m², m rad,
+  /// rad²].
+  std::array<double, 9> odometry_covariance{};
+  /// "Upcoming odometry" (as B-Human's): where the walking frame (`odometry`'s frame) will be, in
+  /// the odometry frame, when the in-sync step ends, and when the step after it ends (the planned
+  /// step, or the planner's prediction for the current request before it is planned). Standing,
+  /// both are `odometry`. The executed steps may differ by the measured steps' correction.
+  Pose2 odometry_step_end;
+  Pose2 odometry_next_step_end;
+  double step_end_in_s = 0.0;  ///< time until the in-sync step ends [s] (0 standing)
   /// The support leg of the phase in sync with the measurement (the joints are commanded
   /// observer.delay ahead of it); kBoth while standing and in the start and stop phases.
   SupportLeg support_leg = SupportLeg::kBoth;

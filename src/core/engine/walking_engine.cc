@@ -20,6 +20,7 @@
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
+#include "core/odometry/odometry_model.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
 #include "core/pendulum/support_change_timing.h"
@@ -39,12 +40,9 @@ constexpr double kMaxRefitTimeJump = 0.1;
 // Beyond this share of its horizontal motion the commanded swing foot is not redirected any more
 // (the correction waits for the next phase) [-].
 constexpr double kMaxRetargetProgress = 0.9;
-// The gyro's bias about the vertical is the mean of at most this long a stand [s]
-// (observer.gyro_odometry).
-constexpr double kGyroBiasTimeConstant = 5.0;
-// A step's gyro rotation further than this from the commanded one is implausible [rad] (as the
-// measured step's, gait_geometry.h CalcOdometryStep).
-constexpr double kMaxGyroYawDeviation = 0.2;
+// The gyro's bias estimate (observer.gyro_odometry; core/observer/gyro_odometry.h,
+// doc/odometry.md).
+constexpr observer::GyroBiasParams kGyroBias{};
 
 std::array<double, 2> ToArray(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
@@ -65,7 +63,10 @@ bool IsFinite(const MotionOutput& out) noexcept {
          Finite(d.com_measured) && Finite(d.com_estimated) && Finite(d.com_innovation) &&
          Finite(d.com_target) && Finite(d.pivot) && Finite(d.x0) && Finite(d.xd0) &&
          std::isfinite(d.t) && std::isfinite(d.t_b) && std::isfinite(d.t_e) && IsFinite(d.step) &&
-         IsFinite(d.next_step) && IsFinite(d.feet_measured);
+         IsFinite(d.next_step) && IsFinite(d.feet_measured) &&
+         Finite(out.odometry_delta_covariance) && Finite(out.odometry_covariance) &&
+         IsFinite(out.odometry_step_end) && IsFinite(out.odometry_next_step_end) &&
+         std::isfinite(out.step_end_in_s);
 }
 
 struct WalkingEngine::Impl {
@@ -106,6 +107,7 @@ struct WalkingEngine::Impl {
     filter = {observer::MakeAxisFilter(0.001, 0.01), observer::MakeAxisFilter(0.001, 0.01)};
     orientation = observer::OrientationState{};
     gyro_yaw = observer::GyroYawState{};
+    cov_WQ = Eigen::Matrix3d::Zero();
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
     commanded_phase_id = 0;
@@ -125,23 +127,62 @@ struct WalkingEngine::Impl {
   // The step a phase handed over with: the commanded one, or the measured one
   // (observer.measured_odometry).
   // Its rotation (observer.gyro_odometry, also in open loop: it moves nothing but the odometry
-  // and the target mode's frame): the commanded one corrected by what the gyro saw the torso turn
-  // over the phase beyond the commanded turn of the torso. The torso sits at the mean yaw of the
-  // feet (the coupled HipYawPitch), so it turns by half the swing foot's turn; the walking
-  // frame's own rotation is not a measure per phase (turning on the spot, one step opens the feet
-  // by the whole rotation, the next closes them without rotation).
+  // and the target mode's frame): the kinematic one (the measured feet's, else the commanded)
+  // fused with the gyro's (core/odometry/odometry_model.h). The gyro's is the commanded rotation
+  // corrected by what the gyro saw the torso turn over the phase beyond the commanded turn of the
+  // torso. The torso sits at the mean yaw of the feet (the coupled HipYawPitch), so it turns by
+  // half the swing foot's turn (none in the start and stop phases, which do not swing); the
+  // walking frame's own rotation is not a measure per phase (turning on the spot, one step opens
+  // the feet by the whole rotation, the next closes them without rotation). The step's
+  // covariance goes into cov_WQ.
   Pose2 ExecutedStep(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) {
     const Pose2& commanded = slot.feet.next_step;
     Pose2 step = commanded;
+    double kinematic_theta = commanded.theta;
     if (params.observer.enabled && params.observer.measured_odometry && measurement_ok) {
       step = engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
+      const Pose2 measured = engine::CalcMeasuredStep(params, slot.pendulum.support, X_LR);
+      // the feet's measured relative yaw is the kinematic rotation the gyro is fused with; without
+      // the gyro the commanded rotation stays (the measured yaw alone made the heading worse,
+      // doc/engine.md)
+      if (params.observer.gyro_odometry &&
+          std::abs(WrapAngle(measured.theta - commanded.theta)) <= odometry::kMaxGyroDeviation) {
+        kinematic_theta = measured.theta;
+      }
     }
+    const double slip_var = odometry::kSlipYawStd * odometry::kSlipYawStd;
+    odometry::FusedRotation fused{kinematic_theta, slip_var, 0.0};
     if (params.observer.gyro_odometry) {
-      const double torso_turn = 0.5 * WrapAngle(commanded.theta + slot.feet.step.theta);
-      step.theta = WrapAngle(commanded.theta - torso_turn +
-                             observer::TakeStepYaw(torso_turn, kMaxGyroYawDeviation, &gyro_yaw));
+      const observer::GyroStep gyro =
+          observer::TakeGyroStep(params.cycle_time, kGyroBias, &gyro_yaw);
+      fused = odometry::FuseStepRotation(kinematic_theta, slip_var,
+                                         WrapAngle(commanded.theta - TorsoTurn(slot) + gyro.yaw),
+                                         gyro.var, gyro.valid);
     }
+    step.theta = fused.theta;
+    cov_WQ = odometry::PropagateCovariance(X_WQ, cov_WQ, step,
+                                           odometry::StepCovariance(step, fused.var));
     return step;
+  }
+
+  // The torso's commanded turn over a phase [rad] (see ExecutedStep).
+  static double TorsoTurn(const engine::PhaseSlot& slot) {
+    if (!slot.feet.swing) return 0.0;
+    return 0.5 * WrapAngle(slot.feet.next_step.theta + slot.feet.step.theta);
+  }
+
+  // The gyro's motion class of this cycle (its bias is learnt standing and walking in place).
+  observer::GyroMotion GyroMotionNow() const {
+    if (walk_state == WalkState::kStanding || queue.count == 0) {
+      return observer::GyroMotion::kStanding;
+    }
+    const engine::PhaseSlot& s = queue.slot[0];
+    auto zero = [](const Pose2& p) {
+      return std::abs(p.x) < 1e-4 && std::abs(p.y) < 1e-4 && std::abs(p.theta) < 1e-4;
+    };
+    const bool in_place =
+        s.pendulum.type == PhaseType::kWalk && zero(s.feet.step) && zero(s.feet.next_step);
+    return in_place ? observer::GyroMotion::kWalkingInPlace : observer::GyroMotion::kWalking;
   }
 
   // The window over which a swing foot turns by `rotation` in a phase of `duration`.
@@ -349,10 +390,13 @@ struct WalkingEngine::Impl {
       roll = orientation.roll;
       pitch = orientation.pitch;
     }
-    // the gyro's rotation about the vertical (its bias estimated while standing)
+    // the gyro's heading rate (its bias estimated standing and walking in place); standing, the
+    // rotation it still sees (the walk's last turn, the servos lagging) goes into the odometry
     if (params.observer.gyro_odometry) {
-      observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
-                              walk_state == WalkState::kStanding, kGyroBiasTimeConstant, &gyro_yaw);
+      const double standing_turn =
+          observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
+                                  GyroMotionNow(), kGyroBias, &gyro_yaw);
+      if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
     }
     const engine::MeasuredCom measured = engine::MeasureCom(model, sensors.q, roll, pitch);
     debug.feet_measured = measured.X_LR;
@@ -393,7 +437,14 @@ struct WalkingEngine::Impl {
         queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
         ++phase_id;
       } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
-        // at rest: stand where the stop phase left the CoM
+        // at rest: stand where the stop phase left the CoM; the torso's turn over the stop phase
+        // (the feet stand: what the gyro saw is the last step's lagging turn) into the odometry
+        if (params.observer.gyro_odometry) {
+          const observer::GyroStep gyro = observer::TakeGyroStep(dt, kGyroBias, &gyro_yaw);
+          if (gyro.valid && std::abs(gyro.yaw) <= odometry::kMaxGyroDeviation) {
+            X_WQ.theta = WrapAngle(X_WQ.theta + gyro.yaw);
+          }
+        }
         stand_com = engine::EvalCom(ph, ph.t_e).p_QC;
         queue.count = 0;
         walk_state = WalkState::kStanding;
@@ -564,11 +615,12 @@ struct WalkingEngine::Impl {
     out.joint_target = ToLola(q_out);
     out.stiffness = stiffness;
 
-    // odometry from the executed steps
+    // odometry from the executed steps, its covariance and the upcoming odometry
     const Pose2 X_WR = RobotFrame();
     out.odometry_delta = Compose(Inverse(odometry), X_WR);
     odometry = X_WR;
     out.odometry = odometry;
+    WriteOdometryModel(&out);
 
     // the rest of the output
     out.state = walk_state;
@@ -621,6 +673,53 @@ struct WalkingEngine::Impl {
     return out;
   }
 
+  // The covariances and the upcoming odometry of this cycle (MotionOutput).
+  void WriteOdometryModel(MotionOutput* out) const {
+    for (int i = 0; i < 9; ++i) out->odometry_covariance[i] = cov_WQ(i / 3, i % 3);
+    out->odometry_step_end = odometry;
+    out->odometry_next_step_end = odometry;
+    if (queue.count == 0) return;
+    const engine::PhaseSlot& s0 = queue.slot[0];
+    const pendulum::PendulumPhase& p0 = s0.pendulum;
+    out->step_end_in_s = std::max(0.0, p0.t_e - p0.t);
+    // the in-sync step's covariance, the share of it this cycle walked
+    const double duration = p0.t_e - p0.t_b;
+    if (s0.feet.swing && duration > 0.0) {
+      const double T = duration;
+      const double rotation_var =
+          params.observer.gyro_odometry
+              ? gyro_yaw.bias_var * T * T + gyro_yaw.rate_var * params.cycle_time * T
+              : odometry::kSlipYawStd * odometry::kSlipYawStd;
+      const Eigen::Matrix3d c = odometry::StepCovariance(s0.feet.next_step, rotation_var) *
+                                std::min(1.0, params.cycle_time / T);
+      for (int i = 0; i < 9; ++i) out->odometry_delta_covariance[i] = c(i / 3, i % 3);
+    }
+    const Pose2 X_WQ1 = Compose(X_WQ, s0.feet.next_step);  // the next phase's end frame
+    out->odometry_step_end = Compose(X_WQ, engine::CalcRobotFrameInEndFrame(s0.feet, 1.0));
+    if (p0.type == PhaseType::kStop || queue.count < 2) {
+      out->odometry_next_step_end = out->odometry_step_end;
+      return;
+    }
+    const engine::PhaseSlot& s1 = queue.slot[1];
+    engine::PhaseFeet feet1 = s1.feet;
+    if (s1.pendulum.type == PhaseType::kStop) {
+      feet1.next_step = Pose2{};
+    } else if (queue.count < 3) {
+      // not planned yet: the planner's step for the request as it stands (PlanAhead's first
+      // iteration, on copies)
+      planner::PlannerState state = planner;
+      planner::StepInput in;
+      in.next_support = engine::OtherLeg(s1.pendulum.support);
+      in.X_WQ = X_WQ1;
+      in.first_step = p0.type == PhaseType::kStart;
+      in.heading_lead = engine::MeanTorsoLead(NominalTurnWindow());
+      in.duration = in.duration_x = NominalDuration();
+      const planner::StepPlan plan = planner::PlanStep(params.planner, request, in, &state);
+      feet1.next_step = plan.stop ? Pose2{} : plan.step;
+    }
+    out->odometry_next_step_end = Compose(X_WQ1, engine::CalcRobotFrameInEndFrame(feet1, 1.0));
+  }
+
   // A non-finite output: the last good joint targets go out (or this cycle's, if they are the
   // finite part), the rest of the output is its default (zeros, the stand) but for the odometry and
   // the counters, and the walk restarts from the measured posture into the stand (the odometry kept
@@ -635,6 +734,7 @@ struct WalkingEngine::Impl {
     out->joint_target = q;
     out->stiffness = stiffness;
     out->odometry = last_odometry;
+    out->odometry_step_end = out->odometry_next_step_end = last_odometry;
     out->debug.faults = faults;
     out->debug.planning_failures = failures;
     out->debug.rate_limited_joints = limited;
@@ -662,6 +762,7 @@ struct WalkingEngine::Impl {
   std::array<observer::AxisFilter, 2> filter;
   observer::OrientationState orientation;
   observer::GyroYawState gyro_yaw;
+  Eigen::Matrix3d cov_WQ = Eigen::Matrix3d::Zero();  // covariance of X_WQ [m², m rad, rad²]
   JointArray initial_q{};
   JointArray last_q{};
   double blend = 0.0;

@@ -4,6 +4,22 @@
 #include <cmath>
 
 namespace lipmwalk::observer {
+namespace {
+
+constexpr double kMaxPitch = 1.2;  // [rad]: beyond it 1 / cos θ grows without bound (a fall)
+
+void Initialize(GyroYawState* state) {
+  if (state->initialized) return;
+  state->initialized = true;
+  state->bias_var = kInitialBiasStd * kInitialBiasStd;
+}
+
+}  // namespace
+
+double CalcHeadingRate(const std::array<double, 3>& gyroscope, double roll, double pitch) {
+  const double p = std::clamp(pitch, -kMaxPitch, kMaxPitch);
+  return (std::sin(roll) * gyroscope[1] + std::cos(roll) * gyroscope[2]) / std::cos(p);
+}
 
 double CalcVerticalYawRate(const std::array<double, 3>& gyroscope, double roll, double pitch) {
   const double sr = std::sin(roll), cr = std::cos(roll);
@@ -11,25 +27,71 @@ double CalcVerticalYawRate(const std::array<double, 3>& gyroscope, double roll, 
   return -sp * gyroscope[0] + sr * cp * gyroscope[1] + cr * cp * gyroscope[2];
 }
 
-void UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double pitch, double dt,
-                   bool valid, bool standing, double bias_time_constant, GyroYawState* state) {
+double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double pitch, double dt,
+                     bool valid, GyroMotion motion, const GyroBiasParams& params,
+                     GyroYawState* state) {
+  Initialize(state);
   if (!valid) {
     state->step_valid = false;
-    return;
+    return 0.0;
   }
-  const double rate = CalcVerticalYawRate(gyroscope, roll, pitch);
-  if (standing) {
-    const int window = std::max(1, static_cast<int>(std::lround(bias_time_constant / dt)));
-    state->bias_samples = std::min(state->bias_samples + 1, window);
-    state->bias += (rate - state->bias) / state->bias_samples;
-    return;
+  const double rate = CalcHeadingRate(gyroscope, roll, pitch);
+  if (motion == GyroMotion::kStanding) {
+    state->still_time += dt;
+    const bool settled = state->still_time >= params.settle_time;
+    const bool still = std::abs(rate - state->bias) <= params.max_still_rate;
+    if (settled && still) {
+      const int window =
+          std::max(1, static_cast<int>(std::lround(params.stand_time_constant / dt)));
+      state->bias_samples = std::min(state->bias_samples + 1, window);
+      const double n = state->bias_samples;
+      const double delta = rate - state->bias;
+      state->bias += delta / n;
+      // Welford's running variance about the mean, over the same window
+      state->rate_var += (delta * (rate - state->bias) - state->rate_var) / n;
+      // the mean of n frames: var / n, never above the prior (one frame says little)
+      state->bias_var =
+          std::min(kInitialBiasStd * kInitialBiasStd, std::max(state->rate_var, 1e-12) / n);
+      return 0.0;
+    }
+    return (rate - state->bias) * dt;  // the walk's tail, or the robot being turned
   }
+  state->still_time = 0.0;
+  if (motion != GyroMotion::kWalkingInPlace) state->step_in_place = false;
   state->step_yaw += (rate - state->bias) * dt;
+  state->step_raw += rate * dt;
+  state->step_time += dt;
+  return 0.0;
 }
 
 void StartGyroStep(GyroYawState* state) {
+  Initialize(state);
   state->step_yaw = 0.0;
+  state->step_raw = 0.0;
+  state->step_time = 0.0;
   state->step_valid = true;
+  state->step_in_place = true;
+}
+
+GyroStep TakeGyroStep(double dt, const GyroBiasParams& params, GyroYawState* state) {
+  Initialize(state);
+  GyroStep step;
+  step.valid = state->step_valid && state->step_time > 0.0;
+  step.yaw = state->step_yaw;
+  step.duration = state->step_time;
+  const double T = state->step_time;
+  step.var = state->bias_var * T * T + state->rate_var * dt * T;
+  if (step.valid && state->step_in_place && T > 0.0) {
+    // walking in place the torso does not turn: the phase's mean rate is the bias (and the
+    // soles' creep), a running mean over walk_time_constant
+    const double w = std::min(1.0, T / std::max(T, params.walk_time_constant));
+    const double mean = state->step_raw / T;
+    const double mean_var = state->rate_var * dt / T;
+    state->bias += w * (mean - state->bias);
+    state->bias_var = (1.0 - w) * (1.0 - w) * state->bias_var + w * w * mean_var;
+  }
+  StartGyroStep(state);
+  return step;
 }
 
 double TakeStepYaw(double commanded, double max_deviation, GyroYawState* state, bool* used_gyro) {

@@ -2,16 +2,29 @@
 //
 // Why: a loaded sole turns on the floor (the elliptic contact cone of a real foot), and the joint
 // angles do not see it: the feet's relative yaw from the joints stays what was commanded. Only the
-// IMU sees the robot turn. The gyro's rate of the torso T is rotated into the gravity-aligned
-// world W by the estimated torso tilt and its vertical component integrated over each step (a
-// support change to the next); the step's rotation in the odometry is the commanded one plus the
-// difference between that angle and the torso's commanded turn over the phase (the engine,
-// walking_engine.cc ExecutedStep). Integrating the rate about the torso's own z axis instead misses
-// the share of a turn that a tilted torso sees on its x and y axes.
+// IMU sees the robot turn. The gyro's rate of the torso T is turned into the rate of the torso's
+// heading (the yaw of R_WT = Rz(yaw) Ry(pitch) Rx(roll), the direction of the torso's x axis
+// projected onto the floor) with the estimated torso tilt and integrated over each step (a support
+// change to the next); the engine fuses the step's rotation with the kinematic one
+// (core/odometry/odometry_model.h, walking_engine.cc ExecutedStep).
 //
-// The gyro's bias about the vertical is estimated while the robot stands (a running mean over at
-// most `bias_time_constant`); a step during which an IMU frame was invalid gives no measurement
-// (the caller keeps the commanded rotation).
+// The heading rate is ψ̇ = (sin φ ω_y + cos φ ω_z) / cos θ (the ZYX Euler kinematics), exact for a
+// tilt that changes. Neither the torso's own z rate ω_z (a tilted torso sees only cos φ cos θ of a
+// turn) nor the vertical component of the angular velocity e_zᵀ R_WT ω_T is the heading's rate:
+// the latter differs from ψ̇ by −sin θ φ̇, whose integral does not vanish when roll and pitch
+// oscillate out of phase while turning (a coning motion): walking, the torso rolls and pitches
+// every step, and on the simulated Nao turning 3 rad on a target walk the vertical component
+// integrated 0.11 rad (3.6 %) less than the true turn (doc/odometry.md).
+//
+// The gyro's bias about the heading is estimated (a) while the robot stands still: a running mean
+// over at most `stand_time_constant`, once the walk has settled (`settle_time` after the stop)
+// and only from frames within `max_still_rate` of the estimate (a robot being turned is not a
+// bias), and (b) while it walks in place (every commanded step zero): at each support change the
+// phase's mean rate enters a running mean over `walk_time_constant` (the torso does not turn
+// walking in place; what the soles creep enters the estimate, which is why the window is long).
+// While standing the rotation is integrated too (the walk's last turn arrives after the stop
+// phase, the servos lag 40-60 ms): the caller adds it to the odometry at once (UpdateGyroYaw's
+// return value). A step during which an IMU frame was invalid gives no measurement.
 //
 // Convention (as the Nao's "Angles"): R_WT = Rz(yaw) Ry(pitch) Rx(roll).
 #pragma once
@@ -20,33 +33,86 @@
 
 namespace lipmwalk::observer {
 
-/// The vertical (world z) component of the torso's angular velocity, ω_W·e_z = e_zᵀ R_WT ω_T
-/// = −sin(pitch) ω_x + sin(roll) cos(pitch) ω_y + cos(roll) cos(pitch) ω_z (independent of yaw).
+/// The rate of the torso's heading ψ (the yaw of R_WT = Rz(ψ) Ry(θ) Rx(φ)) from the gyro:
+/// ψ̇ = (sin φ ω_y + cos φ ω_z) / cos θ (independent of ψ; |θ| is taken at most 1.2 rad).
 /// @param gyroscope angular velocity of T in T [rad/s]
-/// @param roll, pitch torso tilt [rad]
+/// @param roll, pitch torso tilt φ, θ [rad]
+/// @retval [rad/s]
+double CalcHeadingRate(const std::array<double, 3>& gyroscope, double roll, double pitch);
+
+/// The vertical (world z) component of the torso's angular velocity, ω_W·e_z = e_zᵀ R_WT ω_T
+/// = −sin θ ω_x + sin φ cos θ ω_y + cos φ cos θ ω_z = ψ̇ − sin θ φ̇ (what the engine integrated
+/// before issue 13; kept for the comparison in the tests and doc/odometry.md).
 /// @retval [rad/s]
 double CalcVerticalYawRate(const std::array<double, 3>& gyroscope, double roll, double pitch);
 
-struct GyroYawState {
-  double bias = 0.0;        ///< estimated bias of the vertical rate [rad/s]
-  int bias_samples = 0;     ///< frames in the bias mean so far
-  double step_yaw = 0.0;    ///< bias-corrected vertical rotation since the last step [rad]
-  bool step_valid = false;  ///< every frame since the last step was valid
+/// The bias estimate's constants (documented in doc/odometry.md).
+struct GyroBiasParams {
+  double stand_time_constant = 5.0;  ///< standing: mean over at most this long [s]
+  double walk_time_constant = 20.0;  ///< walking in place: running mean over this long [s]
+  double settle_time = 0.5;          ///< after a walk stops, the bias waits this long [s]
+  /// A standing frame further than this from the estimate is motion, not bias [rad/s]
+  double max_still_rate = 0.05;
 };
 
-/// One cycle. `valid`: the IMU frame (gyro and the tilt) is usable; `standing`: the robot stands
-/// still, the frame enters the bias mean (with weight 1/min(n, bias_time_constant/dt)) and adds no
-/// rotation.
-/// @param dt cycle time [s]; bias_time_constant [s] (> 0)
-void UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double pitch, double dt,
-                   bool valid, bool standing, double bias_time_constant, GyroYawState* state);
+/// How the robot moves this cycle, for the bias estimate.
+enum class GyroMotion : int {
+  kStanding = 0,        ///< both feet down at rest
+  kWalkingInPlace = 1,  ///< walking, this phase's commanded step and rotation zero
+  kWalking = 2,         ///< any other phase (start, stop, a step)
+};
+
+struct GyroYawState {
+  double bias = 0.0;  ///< estimated bias of the heading rate [rad/s]
+  /// Variance of the bias estimate [rad²/s²]: the rate's variance over the frames in the mean
+  /// (the prior, kInitialBiasStd², before any)
+  double bias_var = 0.0;
+  int bias_samples = 0;       ///< standing frames in the bias mean so far
+  double rate_var = 0.0;      ///< running variance of the standing rate about the mean [rad²/s²]
+  double step_yaw = 0.0;      ///< bias-corrected heading change since the last step [rad]
+  double step_raw = 0.0;      ///< the same without the bias correction [rad]
+  double step_time = 0.0;     ///< time since the last step [s]
+  bool step_valid = false;    ///< every frame since the last step was valid
+  bool step_in_place = true;  ///< every frame since the last step walked in place
+  double still_time = 0.0;    ///< time standing since the walk stopped [s]
+  bool initialized = false;   ///< bias_var holds the prior
+};
+
+/// The bias estimate's standard deviation before any measurement [rad/s]: the simulator's and
+/// *estimated* a MEMS gyro's turn-on bias, 0.005 rad/s (0.3 deg/s; range 0.002-0.01).
+inline constexpr double kInitialBiasStd = 0.005;
+
+/// One cycle. `valid`: the IMU frame (gyro and the tilt) is usable. Walking, the bias-corrected
+/// heading rate is integrated into the step; standing, the frame enters the bias mean once the
+/// robot has stood `settle_time` and the rate is within `max_still_rate` of the estimate, else
+/// its bias-corrected rotation is returned for the caller to add to the odometry at once.
+/// @param dt cycle time [s]
+/// @retval the rotation to add to the odometry now (standing only, else 0) [rad]
+double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double pitch, double dt,
+                     bool valid, GyroMotion motion, const GyroBiasParams& params,
+                     GyroYawState* state);
 
 /// Starts a step: the rotation integrates from 0, valid until an invalid frame.
 void StartGyroStep(GyroYawState* state);
 
+/// The gyro's rotation over the step that just ended, and its variance from the bias estimate's
+/// variance and the rate's white noise: var = bias_var T² + rate_var dt T for a step of duration T
+/// [rad], [rad²]. `valid` is false if an IMU frame of the step was invalid (or none was begun).
+struct GyroStep {
+  double yaw = 0.0;
+  double var = 0.0;
+  double duration = 0.0;
+  bool valid = false;
+};
+
+/// Ends the step: returns its rotation, learns the bias from it when the whole step walked in
+/// place (walk_time_constant), and starts the next step.
+/// @param dt cycle time [s]
+GyroStep TakeGyroStep(double dt, const GyroBiasParams& params, GyroYawState* state);
+
 /// The step's rotation: the gyro's when every frame of the step was valid and it is within
 /// `max_deviation` of the expected (commanded) rotation, else the expected one. Starts the next
-/// step.
+/// step (no bias learning: TakeGyroStep).
 /// @param commanded the expected rotation [rad]; max_deviation [rad]
 /// @param used_gyro set to whether the gyro's rotation was taken (may be null)
 /// @retval [rad]

@@ -1,0 +1,1 @@
+target_sources(lipmwalk PRIVATE odometry_model.cc)

@@ -1,0 +1,64 @@
+// The odometry's step model (issue 13): the fusion of a step's rotation from the gyro with the
+// kinematic one, and the covariance of each step and of the accumulated pose, for a
+// self-locator.
+//
+// A step's rotation has two estimates (walking_engine.cc ExecutedStep):
+//  - the gyro's (core/observer/gyro_odometry.h): the heading change of the torso over the phase,
+//    with the variance of its bias estimate times the phase duration squared plus the integrated
+//    white noise (observer::GyroStep::var; about (0.0003 rad)² per phase after a 1 s stand);
+//  - the kinematic one, the feet's relative yaw measured from the joints at the support change
+//    (or the commanded one without a valid measurement): blind to the sole's yaw slip on the
+//    floor, which is its error, kSlipYawStd per step.
+// They are fused by their inverse variances (the minimum-variance, Kalman, combination of two
+// independent estimates): θ = θ_k + w (θ_g − θ_k), w = σ_k² / (σ_k² + σ_g²), var = w σ_g². With
+// the defaults w is above 0.99: the gyro carries the heading, the kinematics carries a step
+// without a valid gyro (an invalid IMU frame) and a gyro step more than kMaxGyroDeviation from it
+// (implausible: the kinematic one alone).
+//
+// The translation of a step is the measured one (observer.measured_odometry); its error per step
+// is modelled as independent along and across: σ = kTranslationStdFloor + kTranslationStdPerStep
+// |s| per axis (the servos' lag and the soles' slip grow with the step), the numbers measured in
+// the simulator (doc/odometry.md, "Covariance"). The pose's covariance in the odometry frame W is
+// propagated per step by the linearised composition X' = X s:
+//   Σ' = J Σ Jᵀ + G Σ_s Gᵀ,  J = ∂X'/∂X,  G = ∂X'/∂s = blockdiag(R(θ), 1).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "lipmwalk/types.h"
+
+namespace lipmwalk::odometry {
+
+/// The kinematic rotation's error per step: the sole's yaw slip the joints do not see [rad].
+/// *Estimated* 0.02 rad (range 0.01-0.06): walking forward on the simulated Nao the landings turn
+/// the robot by ±0.012 rad each, on the diagonal by up to −0.058 rad (doc/engine.md).
+inline constexpr double kSlipYawStd = 0.02;
+/// A gyro step further than this from the kinematic one is not taken [rad] (as the measured
+/// step's plausibility, gait_geometry.h CalcOdometryStep).
+inline constexpr double kMaxGyroDeviation = 0.2;
+/// The translation's error per step and axis: floor [m] and share of the step [-].
+inline constexpr double kTranslationStdFloor = 0.002;
+inline constexpr double kTranslationStdPerStep = 0.03;
+
+struct FusedRotation {
+  double theta = 0.0;        ///< the step's rotation [rad]
+  double var = 0.0;          ///< its variance [rad²]
+  double gyro_weight = 0.0;  ///< w, 0 when the gyro was not taken [-]
+};
+
+/// Fuses the gyro's rotation of a step with the kinematic one (see above).
+/// @param kinematic, kinematic_var the kinematic estimate and its variance [rad], [rad²] (> 0)
+/// @param gyro, gyro_var the gyro's [rad], [rad²]; gyro_valid false: the kinematic one alone
+FusedRotation FuseStepRotation(double kinematic, double kinematic_var, double gyro, double gyro_var,
+                               bool gyro_valid);
+
+/// The covariance of a step (x, y, θ in the frame it starts from) with its rotation's variance
+/// [m², rad²].
+Eigen::Matrix3d StepCovariance(const Pose2& step, double rotation_var);
+
+/// Propagates the covariance of X_WA (in W, x y θ) through X_WB = X_WA s with the step's
+/// covariance Σ_s (in A): Σ_WB = J Σ_WA Jᵀ + G Σ_s Gᵀ.
+Eigen::Matrix3d PropagateCovariance(const Pose2& X_WA, const Eigen::Matrix3d& cov_WA,
+                                    const Pose2& step, const Eigen::Matrix3d& step_cov);
+
+}  // namespace lipmwalk::odometry

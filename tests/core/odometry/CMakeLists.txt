@@ -1,0 +1,1 @@
+lipmwalk_add_test(NAME odometry_model_test SOURCES odometry_model_test.cc LIBS lipmwalk)

@@ -1,0 +1,95 @@
+#include "core/odometry/odometry_model.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+
+namespace lipmwalk::odometry {
+namespace {
+
+// Two independent estimates: the inverse-variance weights, the fused variance below both.
+GTEST_TEST(OdometryModelTest, FusesByInverseVariances) {
+  // equal variances: the mean, half the variance
+  FusedRotation f = FuseStepRotation(0.10, 4e-4, 0.20, 4e-4, true);
+  EXPECT_NEAR(f.theta, 0.15, 1e-12);
+  EXPECT_NEAR(f.var, 2e-4, 1e-15);
+  EXPECT_NEAR(f.gyro_weight, 0.5, 1e-12);
+  // the gyro 9x more certain: w = 0.9, var = 0.9 vg = 1 / (1/vk + 1/vg)
+  f = FuseStepRotation(0.0, 9e-4, 0.1, 1e-4, true);
+  EXPECT_NEAR(f.gyro_weight, 0.9, 1e-12);
+  EXPECT_NEAR(f.theta, 0.09, 1e-12);
+  EXPECT_NEAR(f.var, 1.0 / (1.0 / 9e-4 + 1.0 / 1e-4), 1e-15);
+  // the defaults: a gyro step after a 1 s stand, (0.0003 rad)², against the slip's 0.02 rad
+  f = FuseStepRotation(0.0, kSlipYawStd * kSlipYawStd, 0.05, 9e-8, true);
+  EXPECT_GT(f.gyro_weight, 0.99);
+  // across ±π: wrapped
+  f = FuseStepRotation(3.1, 1e-4, -3.1, 1e-4, true);
+  EXPECT_NEAR(std::abs(f.theta), 3.14159265358979323846, 1e-9);
+}
+
+GTEST_TEST(OdometryModelTest, AnInvalidOrImplausibleGyroLeavesTheKinematicRotation) {
+  FusedRotation f = FuseStepRotation(0.1, 4e-4, 0.12, 1e-8, false);
+  EXPECT_EQ(f.theta, 0.1);
+  EXPECT_EQ(f.var, 4e-4);
+  EXPECT_EQ(f.gyro_weight, 0.0);
+  f = FuseStepRotation(0.1, 4e-4, 0.1 + kMaxGyroDeviation + 0.01, 1e-8, true);
+  EXPECT_EQ(f.theta, 0.1);
+  f = FuseStepRotation(0.1, 4e-4, std::nan(""), 1e-8, true);
+  EXPECT_EQ(f.theta, 0.1);
+}
+
+GTEST_TEST(OdometryModelTest, StepCovarianceGrowsWithTheStep) {
+  const Eigen::Matrix3d c = StepCovariance({0.05, -0.02, 0.1}, 1e-4);
+  const double sx = kTranslationStdFloor + kTranslationStdPerStep * 0.05;
+  const double sy = kTranslationStdFloor + kTranslationStdPerStep * 0.02;
+  EXPECT_NEAR(c(0, 0), sx * sx, 1e-15);
+  EXPECT_NEAR(c(1, 1), sy * sy, 1e-15);
+  EXPECT_NEAR(c(2, 2), 1e-4, 1e-15);
+  EXPECT_EQ(c(0, 1), 0.0);
+  EXPECT_EQ(c(0, 2), 0.0);
+}
+
+// The propagated covariance against a Monte Carlo of the composition: 40 steps of a curve
+// (0.05 m, 0.01 m, 0.03 rad) with noise drawn from the step covariance; the empirical covariance
+// of the end pose agrees with the linearised propagation within 10 % (20000 samples: the
+// sampling error of a variance is sqrt(2/20000) = 1 %; the rest is the linearisation).
+GTEST_TEST(OdometryModelTest, PropagationMatchesAMonteCarloOfTheComposition) {
+  const Pose2 step{0.05, 0.01, 0.03};
+  const Eigen::Matrix3d step_cov = StepCovariance(step, 2.5e-5);
+  const int kSteps = 40, kSamples = 20000;
+  Pose2 X;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < kSteps; ++i) {
+    cov = PropagateCovariance(X, cov, step, step_cov);
+    X = Compose(X, step);
+  }
+  const Eigen::Matrix3d L = step_cov.llt().matrixL();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < kSamples; ++k) {
+    Pose2 Y;
+    for (int i = 0; i < kSteps; ++i) {
+      const Eigen::Vector3d e = L * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+      Y = Compose(Y, {step.x + e.x(), step.y + e.y(), step.theta + e.z()});
+    }
+    const Eigen::Vector3d d(Y.x - X.x, Y.y - X.y, WrapAngle(Y.theta - X.theta));
+    mean += d;
+    second += d * d.transpose();
+  }
+  mean /= kSamples;
+  const Eigen::Matrix3d empirical = second / kSamples - mean * mean.transpose();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(empirical(i, i), cov(i, i), 0.10 * cov(i, i)) << i;
+  }
+  // the heading's uncertainty couples into the position across the path
+  EXPECT_NEAR(empirical(0, 2), cov(0, 2), 0.10 * std::sqrt(cov(0, 0) * cov(2, 2)));
+  EXPECT_NEAR(empirical(1, 2), cov(1, 2), 0.10 * std::sqrt(cov(1, 1) * cov(2, 2)));
+  EXPECT_NEAR(cov(2, 2), kSteps * 2.5e-5, 1e-12);
+}
+
+}  // namespace
+}  // namespace lipmwalk::odometry
