@@ -1,1 +1,1 @@
-target_sources(lipmwalk PRIVATE step_planner.cc)
+target_sources(lipmwalk PRIVATE step_planner.cc target_walk.cc)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/planner/target_walk.h"
+
 namespace lipmwalk::planner {
 namespace {
 
@@ -33,16 +35,6 @@ bool OuterFootMoves(SupportLeg next_support, double dir) {
   return (next_support == SupportLeg::kLeft) == (dir > 0.0);
 }
 
-// The largest speed that still stops within `distance` when the speed falls by `accel_per_step`
-// per step of `duration`: the steps v, v - a, v - 2a, ... cover T (v^2 / (2 a) + v / 2), so
-// v = a (sqrt(1/4 + 2 d / (a T)) - 1/2); never more than `distance / duration` (no overshoot).
-double ApproachSpeed(double distance, double accel_per_step, double duration) {
-  const double d = std::abs(distance);
-  const double a = accel_per_step;
-  const double v = a * (std::sqrt(0.25 + 2.0 * d / (a * duration)) - 0.5);
-  return Sign(distance) * std::min(v, d / duration);
-}
-
 Pose2 RemainingTarget(const RequestState& request, const Pose2& X_WQ) {
   return Compose(Inverse(X_WQ), request.X_WG);
 }
@@ -67,7 +59,9 @@ void LatchRequest(const WalkRequest& request, const Pose2& X_WR, RequestState* s
       if (new_request || !SamePose(request.target, state->latched_target)) {
         // a goal that is not finite (a non-finite request or frame) is not taken: the old one stays
         const Pose2 X_WG = Compose(X_WR, request.target);
-        if (IsFinite(X_WG)) state->X_WG = X_WG;
+        // the same target updated (a tracker's output): smoothed within its jitter (target_walk.h)
+        const bool update = !new_request && state->mode == WalkRequest::Mode::kTarget;
+        if (IsFinite(X_WG)) state->X_WG = update ? UpdateTargetGoal(state->X_WG, X_WG) : X_WG;
         state->latched_target = request.target;
       }
       state->target_speed_ratio = Clamp(request.target_speed_ratio, 0.05, 1.0);
@@ -243,14 +237,8 @@ StepPlan PlanStep(const PlannerParams& params, const RequestState& request, cons
     // a goal that is not finite is no goal: stop (never a non-finite speed from it)
     if (!IsFinite(X_QG)) X_QG = Pose2{};
     if (!TargetReached(params, X_QG)) {
-      // forward every phase; sideways and turning every other phase, hence 2 T
-      v_des.x = ApproachSpeed(X_QG.x, params.max_accel_forward, T);
-      v_des.y = ApproachSpeed(X_QG.y, params.max_accel_sideways, 2.0 * T) / 2.0;
-      v_des.theta = ApproachSpeed(X_QG.theta, params.max_accel_turn, 2.0 * T) / 2.0;
-      const double ratio = request.target_speed_ratio * params.target_speed_ratio;
-      const Pose2 limits =
-          ClipToSpeedRegion(params, ClipToSpeedLimits(params, {v_des.x, v_des.y, v_des.theta}));
-      v_des = {limits.x * ratio, limits.y * ratio, limits.theta * ratio};
+      // the approach, its last step the whole remainder (target_walk.h, issue 13)
+      v_des = TargetSpeed(params, X_QG, T, request.target_speed_ratio * params.target_speed_ratio);
     }
   }
 

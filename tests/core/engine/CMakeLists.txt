@@ -9,3 +9,4 @@ lipmwalk_add_test(NAME walking_engine_speed_limits_test SOURCES walking_engine_s
 lipmwalk_add_test(NAME walking_engine_request_test SOURCES walking_engine_request_test.cc LIBS lipmwalk)
 lipmwalk_add_test(NAME request_check_test SOURCES request_check_test.cc LIBS lipmwalk)
 lipmwalk_add_test(NAME stability_test SOURCES stability_test.cc LIBS lipmwalk)
+lipmwalk_add_test(NAME walking_engine_odometry_test SOURCES walking_engine_odometry_test.cc LIBS lipmwalk)
