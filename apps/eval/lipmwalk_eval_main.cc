@@ -1,5 +1,6 @@
 // lipmwalk-eval [--quick] --out DIR [--video | --no-video] [--jobs N] [--params FILE ...]
 //               [--seeds K] [--robots N [--no-game-half] | --sensitivity] [--balance]
+//               [--odometry]
 //
 // Runs the evaluation protocol of paper section 4 in the simulator (src/eval/protocol.h), in
 // parallel over the available cores, and writes DIR/report.md, DIR/metrics.json, the plots
@@ -14,6 +15,9 @@
 // --balance [--quick]: issue 12's balance targets over the population (--robots N, default 8),
 // open and closed loop (src/eval/balance_protocol.h, doc/balance.md); DIR/report.md,
 // DIR/metrics.json, DIR/fig10_push.svg, DIR/series/fig10_push.csv.
+// --odometry [--quick] [--robots N] [--seeds K]: issue 13's odometry courses, target accuracy
+// and heading drift (src/eval/odometry_courses.h, doc/odometry.md), the nominal robot alone or
+// with --robots N the population; DIR/report.md, DIR/metrics.json, DIR/odometry_paths.svg.
 // --sensitivity: one variation field at a time (src/eval/sensitivity.h), K seeds (default 2);
 // DIR/report.md, DIR/metrics.json, DIR/sensitivity.md (the table).
 // Every argument and every input file (the --params overlays onto the engine's parameters, the
@@ -34,6 +38,7 @@
 #include "cli/cli.h"
 #include "config/params_yaml.h"
 #include "eval/balance_protocol.h"
+#include "eval/odometry_courses.h"
 #include "eval/population.h"
 #include "eval/protocol.h"
 #include "eval/report.h"
@@ -172,7 +177,8 @@ int main(int argc, char** argv) {
   int seeds = 0;    // 0: the mode's default
   int robots = -1;  // -1: the single nominal robot
   bool sensitivity = false, no_game_half = false;
-  bool balance = false;  // --balance: src/eval/balance_protocol.h
+  bool balance = false;   // --balance: src/eval/balance_protocol.h
+  bool odometry = false;  // --odometry: src/eval/odometry_courses.h
   std::string out_dir;
   std::vector<std::string> param_files;
   std::string command = "lipmwalk-eval";
@@ -215,6 +221,12 @@ int main(int argc, char** argv) {
                "doc/balance.md)")
       ->excludes("--sensitivity")
       ->excludes(video_opt);
+  app.add_flag("--odometry", odometry,
+               "Issue 13's odometry courses, target accuracy and heading drift (the nominal robot, "
+               "or --robots N; --seeds, --quick; doc/odometry.md)")
+      ->excludes("--sensitivity")
+      ->excludes("--balance")
+      ->excludes(video_opt);
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
@@ -225,7 +237,7 @@ int main(int argc, char** argv) {
   if (out_dir.empty()) return cli::UsageError(app, "--out needs a directory");
   const int video = video_on ? 1 : video_off ? 0 : -1;  // -1: the mode's default
   const bool game_half = !no_game_half;
-  if ((sensitivity || robots >= 0) && quick && !balance) {
+  if ((sensitivity || robots >= 0) && quick && !balance && !odometry) {
     return cli::UsageError(
         app, "--quick is for the single robot (use --seeds for a cheaper population)");
   }
@@ -248,6 +260,10 @@ int main(int argc, char** argv) {
   if (balance) {
     return ev::RunBalanceMode(robots >= 0 ? robots : 8, seeds, quick, jobs, param_files, out_dir,
                               command, ev::GitCommit(SourceDir()));
+  }
+  if (odometry) {
+    return ev::RunOdometryMode(robots, seeds, quick, jobs, param_files, out_dir, command,
+                               ev::GitCommit(SourceDir()));
   }
   const bool render = video < 0 ? !quick && robots < 0 && !sensitivity : video == 1;
 

@@ -6,6 +6,7 @@ add_library(lipmwalk_eval STATIC
   bootstrap.cc
   experiment.cc
   impulse_search.cc
+  odometry_courses.cc
   odometry_error.cc
   population.cc
   protocol.cc

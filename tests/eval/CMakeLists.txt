@@ -2,7 +2,8 @@
 # runner's additions for in-process callers (label sim); the protocol on a reduced set and
 # `lipmwalk-eval --quick` end to end (label eval_quick: the quick run takes well under 4 minutes on
 # 2 cores).
-foreach(_t bootstrap_test experiment_test impulse_search_test odometry_error_test population_test sensitivity_test
+foreach(_t bootstrap_test experiment_test impulse_search_test odometry_courses_test odometry_error_test
+    population_test sensitivity_test
     speed_ramp_test)
   lipmwalk_add_test(NAME ${_t} SOURCES ${_t}.cc LIBS lipmwalk_eval)
 endforeach()

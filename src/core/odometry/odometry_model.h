@@ -17,8 +17,10 @@
 //
 // The translation of a step is the measured one (observer.measured_odometry); its error per step
 // is modelled as independent along and across: σ = kTranslationStdFloor + kTranslationStdPerStep
-// |s| per axis (the servos' lag and the soles' slip grow with the step), the numbers measured in
-// the simulator (doc/odometry.md, "Covariance"). The pose's covariance in the odometry frame W is
+// |s| per axis (the servos' lag and the soles' slip grow with the step); the numbers are
+// *estimated* (2 mm and 3 % of the step: the evaluation's odometry ended 1-2 % of the distance
+// off before issue 13) and checked against the error spread the evaluation measures
+// (`lipmwalk-eval --odometry`, doc/odometry.md "Covariance"). The pose's covariance in the odometry frame W is
 // propagated per step by the linearised composition X' = X s:
 //   Σ' = J Σ Jᵀ + G Σ_s Gᵀ,  J = ∂X'/∂X,  G = ∂X'/∂s = blockdiag(R(θ), 1).
 #pragma once
