@@ -44,10 +44,12 @@ std::string Json(double v) {
 CourseLeg TargetLeg(double x, double y, double theta) { return {false, {x, y, theta}, 0.0}; }
 
 // A generous time for a leg: the target mode walks at most 0.7 of the limits (0.21 m/s forward,
-// 1.1 rad/s) and accelerates per step [s].
+// 1.1 rad/s), sideways far from the target at half of it (0.04 m/s), and accelerates per step
+// [s].
 double LegAllowance(const CourseLeg& leg) {
   if (leg.speed) return leg.duration_s + 3.0;
-  return 4.0 + std::hypot(leg.value.x, leg.value.y) / 0.12 + std::abs(leg.value.theta) / 0.6;
+  return 4.0 + std::abs(leg.value.x) / 0.12 + std::abs(leg.value.y) / 0.03 +
+         std::abs(leg.value.theta) / 0.5;
 }
 
 // One run to do: which item, which robot and seed.

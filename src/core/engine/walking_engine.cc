@@ -688,7 +688,9 @@ struct WalkingEngine::Impl {
       const double T = duration;
       const double rotation_var =
           params.observer.gyro_odometry
-              ? gyro_yaw.bias_var * T * T + gyro_yaw.rate_var * params.cycle_time * T
+              ? gyro_yaw.bias_var * ((gyro_yaw.bias_walk_time + T) * (gyro_yaw.bias_walk_time + T) -
+                                     gyro_yaw.bias_walk_time * gyro_yaw.bias_walk_time) +
+                    gyro_yaw.rate_var * params.cycle_time * T
               : odometry::kSlipYawStd * odometry::kSlipYawStd;
       const Eigen::Matrix3d c = odometry::StepCovariance(s0.feet.next_step, rotation_var) *
                                 std::min(1.0, params.cycle_time / T);

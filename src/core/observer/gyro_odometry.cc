@@ -52,6 +52,9 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
       // the mean of n frames: var / n, never above the prior (one frame says little)
       state->bias_var =
           std::min(kInitialBiasStd * kInitialBiasStd, std::max(state->rate_var, 1e-12) / n);
+      // the new frame replaces 1/n of the estimate: its error keeps (1 − 1/n) of its
+      // correlation with the error the heading already carries
+      state->bias_walk_time *= 1.0 - 1.0 / n;
       return 0.0;
     }
     return (rate - state->bias) * dt;  // the walk's tail, or the robot being turned
@@ -80,15 +83,20 @@ GyroStep TakeGyroStep(double dt, const GyroBiasParams& params, GyroYawState* sta
   step.yaw = state->step_yaw;
   step.duration = state->step_time;
   const double T = state->step_time;
-  step.var = state->bias_var * T * T + state->rate_var * dt * T;
-  if (step.valid && state->step_in_place && T > 0.0) {
+  const double t = state->bias_walk_time;
+  step.var = state->bias_var * ((t + T) * (t + T) - t * t) + state->rate_var * dt * T;
+  state->bias_walk_time += T;
+  state->in_place_steps = step.valid && state->step_in_place ? state->in_place_steps + 1 : 0;
+  const double mean = T > 0.0 ? state->step_raw / T : 0.0;
+  if (state->in_place_steps >= kMinInPlaceSteps && T > 0.0 &&
+      std::abs(mean - state->bias) <= params.max_still_rate) {
     // walking in place the torso does not turn: the phase's mean rate is the bias (and the
     // soles' creep), a running mean over walk_time_constant
     const double w = std::min(1.0, T / std::max(T, params.walk_time_constant));
-    const double mean = state->step_raw / T;
     const double mean_var = state->rate_var * dt / T;
     state->bias += w * (mean - state->bias);
     state->bias_var = (1.0 - w) * (1.0 - w) * state->bias_var + w * w * mean_var;
+    state->bias_walk_time *= 1.0 - w;
   }
   StartGyroStep(state);
   return step;

@@ -21,7 +21,9 @@
 // and only from frames within `max_still_rate` of the estimate (a robot being turned is not a
 // bias), and (b) while it walks in place (every commanded step zero): at each support change the
 // phase's mean rate enters a running mean over `walk_time_constant` (the torso does not turn
-// walking in place; what the soles creep enters the estimate, which is why the window is long).
+// walking in place; what the soles creep enters the estimate, which is why the window is long),
+// from the kMinInPlaceSteps-th step in place on (the torso still turns a step after a turning
+// step: the servos lag) and only a mean within `max_still_rate` of the estimate.
 // While standing the rotation is integrated too (the walk's last turn arrives after the stop
 // phase, the servos lag 40-60 ms): the caller adds it to the odometry at once (UpdateGyroYaw's
 // return value). A step during which an IMU frame was invalid gives no measurement.
@@ -75,8 +77,14 @@ struct GyroYawState {
   bool step_valid = false;    ///< every frame since the last step was valid
   bool step_in_place = true;  ///< every frame since the last step walked in place
   double still_time = 0.0;    ///< time standing since the walk stopped [s]
-  bool initialized = false;   ///< bias_var holds the prior
+  int in_place_steps = 0;     ///< consecutive steps walked in place, the last one included
+  /// Time walked on the bias estimate's current error (shrunk as the estimate learns) [s]
+  double bias_walk_time = 0.0;
+  bool initialized = false;  ///< bias_var holds the prior
 };
+
+/// Walking in place, the bias is learnt from this many consecutive steps in place on [-].
+inline constexpr int kMinInPlaceSteps = 3;
 
 /// The bias estimate's standard deviation before any measurement [rad/s]: the simulator's and
 /// *estimated* a MEMS gyro's turn-on bias, 0.005 rad/s (0.3 deg/s; range 0.002-0.01).
@@ -96,8 +104,13 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
 void StartGyroStep(GyroYawState* state);
 
 /// The gyro's rotation over the step that just ended, and its variance from the bias estimate's
-/// variance and the rate's white noise: var = bias_var T² + rate_var dt T for a step of duration T
-/// [rad], [rad²]. `valid` is false if an IMU frame of the step was invalid (or none was begun).
+/// variance and the rate's white noise, var = bias_var ((t + T)² − t²) + rate_var dt T for a step
+/// of duration T after t walked on the same bias estimate: the bias error is the same in every
+/// step, so the heading's variance from it grows with the square of the time walked (bias_var
+/// t²), and each step adds the increment [rad], [rad²]. A frame learnt standing replaces 1/n of
+/// the estimate (n frames in its mean), a step walked in place w of it: t shrinks by that share
+/// (a short stand between two walks leaves the bias error, and t, almost as it was). `valid` is
+/// false if an IMU frame of the step was invalid (or none was begun).
 struct GyroStep {
   double yaw = 0.0;
   double var = 0.0;

@@ -168,9 +168,9 @@ GTEST_TEST(GyroOdometryTest, StandingRotationIsMotionNotBias) {
 }
 
 // Walking in place (no stand before: the bias estimate starts at 0) the phase means learn the
-// bias with walk_time_constant: after 40 s of 0.25 s phases (w = 1/80 each) the error is
-// 0.005 (1 − 1/80)^160 = 0.0007 rad/s plus the noise's share; phases that walk somewhere learn
-// nothing.
+// bias with walk_time_constant from the kMinInPlaceSteps-th phase on: after 40 s of 0.25 s
+// phases (w = 1/80 each) the error is 0.005 (1 − 1/80)^158 = 0.0007 rad/s plus the noise's
+// share; phases that walk somewhere learn nothing.
 GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileWalkingInPlace) {
   const double bias = 0.005, noise = 0.005;
   std::mt19937 rng(5);
@@ -191,27 +191,52 @@ GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileWalkingInPlace) {
   GyroYawState in_place;
   walk(GyroMotion::kWalkingInPlace, 40.0, &in_place);
   const double w = per_step * kDt / p.walk_time_constant;
-  const double expected_error = bias * std::pow(1.0 - w, 160);
+  const double expected_error = bias * std::pow(1.0 - w, 160 - kMinInPlaceSteps + 1);
   EXPECT_NEAR(in_place.bias, bias, expected_error + 0.0005);
   EXPECT_LT(std::abs(in_place.bias - bias), 0.2 * bias);
+  // the first steps in place after a step that walked learn nothing (the torso may still turn)
+  GyroYawState after_turn;
+  walk(GyroMotion::kWalking, 0.25, &after_turn);
+  walk(GyroMotion::kWalkingInPlace, 0.5, &after_turn);
+  EXPECT_EQ(after_turn.bias, 0.0);
+  walk(GyroMotion::kWalkingInPlace, 0.25, &after_turn);
+  EXPECT_NE(after_turn.bias, 0.0);
 }
 
-// A step's variance: bias_var T² + rate_var dt T.
+// A step's variance: bias_var ((t + T)² − t²) + rate_var dt T after t walked on the same bias
+// estimate: the steps' variances add up to bias_var (Σ T)² + rate_var dt Σ T, the variance of a
+// bias error held over the whole walk (fully correlated across the steps), not N bias_var T².
 GTEST_TEST(GyroOdometryTest, StepVarianceFromTheBiasAndTheNoise) {
   GyroYawState s;
   s.initialized = true;
   s.bias_var = 1e-6;
   s.rate_var = 2.5e-5;
   StartGyroStep(&s);
-  for (int i = 0; i < 20; ++i) {
-    UpdateGyroYaw({0, 0, 0.1}, 0, 0, kDt, true, GyroMotion::kWalking, Bias(), &s);
-  }
-  const GyroStep step = TakeGyroStep(kDt, Bias(), &s);
   const double T = 20 * kDt;
-  EXPECT_TRUE(step.valid);
-  EXPECT_NEAR(step.duration, T, 1e-12);
-  EXPECT_NEAR(step.yaw, 0.1 * T, 1e-12);
-  EXPECT_NEAR(step.var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+  double total_var = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    for (int i = 0; i < 20; ++i) {
+      UpdateGyroYaw({0, 0, 0.1}, 0, 0, kDt, true, GyroMotion::kWalking, Bias(), &s);
+    }
+    const GyroStep step = TakeGyroStep(kDt, Bias(), &s);
+    EXPECT_TRUE(step.valid);
+    EXPECT_NEAR(step.duration, T, 1e-12);
+    EXPECT_NEAR(step.yaw, 0.1 * T, 1e-12);
+    if (k == 0) EXPECT_NEAR(step.var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    total_var += step.var;
+  }
+  EXPECT_NEAR(total_var, 1e-6 * 100 * T * T + 2.5e-5 * kDt * 10 * T, 1e-12);
+  // a stand learns the bias: each frame k of the mean replaces 1/k of it; the walked time's
+  // correlation shrinks by the same share (after frames 1..n: the first frame replaces it all)
+  EXPECT_NEAR(s.bias_walk_time, 10 * T, 1e-12);
+  GyroYawState t = s;
+  t.bias_samples = 9;
+  const int settle = static_cast<int>(std::ceil(Bias().settle_time / kDt));
+  for (int i = 0; i < settle; ++i) {  // the last frame is the first past the settle time
+    UpdateGyroYaw({0, 0, 0.0}, 0, 0, kDt, true, GyroMotion::kStanding, Bias(), &t);
+  }
+  EXPECT_EQ(t.bias_samples, 10);
+  EXPECT_NEAR(t.bias_walk_time, 10 * T * 0.9, 1e-12);
 }
 
 GTEST_TEST(GyroOdometryTest, BiasMeanIsLimitedToItsTimeConstant) {
