@@ -43,6 +43,9 @@ constexpr double kMaxRetargetProgress = 0.9;
 // The gyro's bias estimate (observer.gyro_odometry; core/observer/gyro_odometry.h,
 // doc/odometry.md).
 constexpr observer::GyroBiasParams kGyroBias{};
+// A measured step rotation further than this from the commanded one is a foot not down [rad] (as
+// gait_geometry.h CalcOdometryStep's translation check).
+constexpr double kMaxMeasuredYawDeviation = 0.2;
 
 std::array<double, 2> ToArray(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
@@ -146,7 +149,7 @@ struct WalkingEngine::Impl {
       // the gyro the commanded rotation stays (the measured yaw alone made the heading worse,
       // doc/engine.md)
       if (params.observer.gyro_odometry &&
-          std::abs(WrapAngle(measured.theta - commanded.theta)) <= odometry::kMaxGyroDeviation) {
+          std::abs(WrapAngle(measured.theta - commanded.theta)) <= kMaxMeasuredYawDeviation) {
         kinematic_theta = measured.theta;
       }
     }

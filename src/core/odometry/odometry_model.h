@@ -12,16 +12,16 @@
 // They are fused by their inverse variances (the minimum-variance, Kalman, combination of two
 // independent estimates): θ = θ_k + w (θ_g − θ_k), w = σ_k² / (σ_k² + σ_g²), var = w σ_g². With
 // the defaults w is above 0.99: the gyro carries the heading, the kinematics carries a step
-// without a valid gyro (an invalid IMU frame) and a gyro step more than kMaxGyroDeviation from it
-// (implausible: the kinematic one alone).
+// without a valid gyro (an invalid IMU frame) and a gyro step more than kMaxGyroDeviation (0.5 rad)
+// from it (implausible: the kinematic one alone).
 //
 // The translation of a step is the measured one (observer.measured_odometry); its error per step
 // is modelled as independent along and across: σ = kTranslationStdFloor + kTranslationStdPerStep
 // |s| per axis (the servos' lag and the soles' slip grow with the step); the numbers are
 // *estimated* (2 mm and 3 % of the step: the evaluation's odometry ended 1-2 % of the distance
 // off before issue 13) and checked against the error spread the evaluation measures
-// (`lipmwalk-eval --odometry`, doc/odometry.md "Covariance"). The pose's covariance in the odometry frame W is
-// propagated per step by the linearised composition X' = X s:
+// (`lipmwalk-eval --odometry`, doc/odometry.md "Covariance"). The pose's covariance in the odometry
+// frame W is propagated per step by the linearised composition X' = X s:
 //   Σ' = J Σ Jᵀ + G Σ_s Gᵀ,  J = ∂X'/∂X,  G = ∂X'/∂s = blockdiag(R(θ), 1).
 #pragma once
 
@@ -35,9 +35,12 @@ namespace lipmwalk::odometry {
 /// *Estimated* 0.02 rad (range 0.01-0.06): walking forward on the simulated Nao the landings turn
 /// the robot by ±0.012 rad each, on the diagonal by up to −0.058 rad (doc/engine.md).
 inline constexpr double kSlipYawStd = 0.02;
-/// A gyro step further than this from the kinematic one is not taken [rad] (as the measured
-/// step's plausibility, gait_geometry.h CalcOdometryStep).
-inline constexpr double kMaxGyroDeviation = 0.2;
+/// A gyro step further than this from the kinematic one is not taken [rad]: a gross failure
+/// only. The gyro's disagreement with the kinematics is mostly slip, which the gyro is there to
+/// see: with 0.2 rad (the first version's gate) the weak_knees robot's turning steps, which slip
+/// by more than that, fell back to the commanded rotation, and its 90 deg turn after a 3 m walk
+/// ended 0.28 rad off in the odometry (0.026 rad with 0.5; doc/odometry.md).
+inline constexpr double kMaxGyroDeviation = 0.5;
 /// The translation's error per step and axis: floor [m] and share of the step [-].
 inline constexpr double kTranslationStdFloor = 0.002;
 inline constexpr double kTranslationStdPerStep = 0.03;

@@ -40,6 +40,16 @@ GTEST_TEST(OdometryModelTest, AnInvalidOrImplausibleGyroLeavesTheKinematicRotati
   EXPECT_EQ(f.theta, 0.1);
 }
 
+// A turning step whose sole slipped by 0.3 rad (a weak robot turning: the feet turned as
+// commanded, the robot did not): the gyro sees it and is taken. With the first version's 0.2 rad
+// gate the kinematic (commanded) rotation was kept, and the weak_knees robot's 90 deg turn after
+// a 3 m walk ended 0.28 rad off in the odometry (doc/odometry.md).
+GTEST_TEST(OdometryModelTest, ASlippingStepIsTheGyros) {
+  const FusedRotation f = FuseStepRotation(0.385, kSlipYawStd * kSlipYawStd, 0.085, 1e-7, true);
+  EXPECT_GT(f.gyro_weight, 0.99);
+  EXPECT_NEAR(f.theta, 0.085, 0.001);
+}
+
 GTEST_TEST(OdometryModelTest, StepCovarianceGrowsWithTheStep) {
   const Eigen::Matrix3d c = StepCovariance({0.05, -0.02, 0.1}, 1e-4);
   const double sx = kTranslationStdFloor + kTranslationStdPerStep * 0.05;
