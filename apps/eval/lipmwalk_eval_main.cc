@@ -1,5 +1,6 @@
 // lipmwalk-eval [--quick] --out DIR [--video | --no-video] [--jobs N] [--params FILE ...]
 //               [--seeds K] [--robots N [--no-game-half] | --sensitivity] [--balance]
+//               [--odometry]
 //
 // Runs the evaluation protocol of paper section 4 in the simulator (src/eval/protocol.h), in
 // parallel over the available cores, and writes DIR/report.md, DIR/metrics.json, the plots
@@ -16,6 +17,9 @@
 // DIR/metrics.json, DIR/fig10_push.svg, DIR/series/fig10_push.csv.
 // --compare BASE DIR...: the ablation table of evaluation folders (src/eval/ablation.h),
 // DIR/ablation.md; runs nothing.
+// --odometry [--quick] [--robots N] [--seeds K]: issue 13's odometry courses, target accuracy
+// and heading drift (src/eval/odometry_courses.h, doc/odometry.md), the nominal robot alone or
+// with --robots N the population; DIR/report.md, DIR/metrics.json, DIR/odometry_paths.svg.
 // --sensitivity: one variation field at a time (src/eval/sensitivity.h), K seeds (default 2);
 // DIR/report.md, DIR/metrics.json, DIR/sensitivity.md (the table).
 // Every argument and every input file (the --params overlays onto the engine's parameters, the
@@ -41,6 +45,7 @@
 #include "config/params_yaml.h"
 #include "eval/ablation.h"
 #include "eval/balance_protocol.h"
+#include "eval/odometry_courses.h"
 #include "eval/population.h"
 #include "eval/protocol.h"
 #include "eval/report.h"
@@ -187,6 +192,7 @@ int main(int argc, char** argv) {
   bool sensitivity = false, no_game_half = false;
   bool balance = false;      // --balance: src/eval/balance_protocol.h
   bool pushes_only = false;  // --pushes-only: the balance mode's pushes alone
+  bool odometry = false;     // --odometry: src/eval/odometry_courses.h
   std::string out_dir;
   std::vector<std::string> param_files;
   std::vector<std::string> compare_dirs;  // --compare: src/eval/ablation.h
@@ -239,6 +245,12 @@ int main(int argc, char** argv) {
          "--pushes-only", pushes_only,
          "With --balance: the pushes alone (no calibration, divergence, tracking, ramps, CoM)")
       ->needs("--balance");
+  app.add_flag("--odometry", odometry,
+               "Issue 13's odometry courses, target accuracy and heading drift (the nominal robot, "
+               "or --robots N; --seeds, --quick; doc/odometry.md)")
+      ->excludes("--sensitivity")
+      ->excludes("--balance")
+      ->excludes(video_opt);
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
@@ -273,7 +285,7 @@ int main(int argc, char** argv) {
   if (out_dir.empty()) return cli::UsageError(app, "--out needs a directory");
   const int video = video_on ? 1 : video_off ? 0 : -1;  // -1: the mode's default
   const bool game_half = !no_game_half;
-  if ((sensitivity || robots >= 0) && quick && !balance) {
+  if ((sensitivity || robots >= 0) && quick && !balance && !odometry) {
     return cli::UsageError(
         app, "--quick is for the single robot (use --seeds for a cheaper population)");
   }
@@ -296,6 +308,10 @@ int main(int argc, char** argv) {
   if (balance) {
     return ev::RunBalanceMode(robots >= 0 ? robots : 8, seeds, quick, jobs, param_files, out_dir,
                               command, ev::GitCommit(SourceDir()), pushes_only);
+  }
+  if (odometry) {
+    return ev::RunOdometryMode(robots, seeds, quick, jobs, param_files, out_dir, command,
+                               ev::GitCommit(SourceDir()));
   }
   const bool render = video < 0 ? !quick && robots < 0 && !sensitivity : video == 1;
 

@@ -8,6 +8,7 @@ add_library(lipmwalk_eval STATIC
   seed_stats.cc
   experiment.cc
   impulse_search.cc
+  odometry_courses.cc
   odometry_error.cc
   population.cc
   protocol.cc
