@@ -1,6 +1,10 @@
 // lipmwalk-soak --robots N --seeds K --minutes M [--pushes] [--out DIR] [--jobs J] [--video]
 //               [--only NAME,...] [--params FILE ...]
+// lipmwalk-soak --robots N --grid [--out DIR] [--jobs J] [--only ...] [--params FILE ...]
 //
+// --grid: the region grid (eval::RegionGridPoints, GridTimeline): 52 fixed speed requests over
+// config/'s speed ellipsoid, each held 6 s from standing and then reversed for 6 s; the report's
+// "seed" is the point's index + 1.
 // --params FILE: an overlay for the engine of every run; the requests are still drawn from the
 // speed region of config/ (without the overlays), so that a narrower region (the planner clips)
 // is measured against the same requests.
@@ -59,12 +63,14 @@ int main(int argc, char** argv) {
   app.add_option("--robots", robots, "The population: nominal, the 4 profiles and N random robots")
       ->required()
       ->transform(cli::Integer(0, 200));
-  app.add_option("--seeds", seeds, "Games per robot, seeds 1..K")
-      ->required()
+  app.add_option("--seeds", seeds, "Games per robot, seeds 1..K (not with --grid)")
       ->transform(cli::Integer(1, 100));
-  app.add_option("--minutes", minutes, "Simulated minutes per game")
-      ->required()
+  app.add_option("--minutes", minutes, "Simulated minutes per game (not with --grid)")
       ->check(cli::RealAbove(0.0, 600.0, "min"));
+  bool grid = false;
+  app.add_flag("--grid", grid,
+               "The region grid instead of random games: 52 fixed requests over the speed "
+               "ellipsoid, each held 6 s and then reversed (src/eval/soak.h)");
   app.add_flag("--pushes", pushes, "Pushes of 0.5-1.5 N s every 4-12 s while walking");
   app.add_option("--out", out_dir, "Output directory")->type_name("DIR");
   app.add_option("--jobs", jobs, "Games in parallel")->transform(cli::Integer(1, 1024));
@@ -77,6 +83,16 @@ int main(int argc, char** argv) {
       ->type_name("FILE");
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
   if (out_dir.empty()) return cli::UsageError(app, "--out needs a directory");
+  if (grid && (seeds > 0 || minutes > 0.0 || pushes)) {
+    return cli::UsageError(app, "--grid takes no --seeds, --minutes or --pushes");
+  }
+  if (!grid && (seeds < 0 || minutes < 0.0)) {
+    return cli::UsageError(app, "--seeds and --minutes are required (or --grid)");
+  }
+  if (grid) {
+    seeds = 1;
+    minutes = 2.0 * ev::kGridHoldS / 60.0;
+  }
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg must surface as a write error
   try {
     std::vector<ev::PopulationRobot> population =
@@ -103,6 +119,7 @@ int main(int argc, char** argv) {
     options.pushes = pushes;
     options.jobs = jobs;
     options.video = video;
+    options.grid = grid;
     // one snapshot of the parameters: later edits of config/ do not reach the running soak
     const lipmwalk::sim::Scenario plain =
         lipmwalk::sim::ParseScenario("duration_s: 1\n", "soak_params.yaml");

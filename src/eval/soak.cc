@@ -267,6 +267,48 @@ SoakTimeline DrawTimeline(const SpeedLimits& limits, const StepLimits& steps, do
   return tl;
 }
 
+std::vector<Pose2> RegionGridPoints(const SpeedLimits& limits) {
+  std::vector<Pose2> points;
+  for (int a = -1; a <= 1; ++a) {
+    for (int b = -1; b <= 1; ++b) {
+      for (int c = -1; c <= 1; ++c) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const double n = std::sqrt(static_cast<double>(a * a + b * b + c * c));
+        for (const double r : kGridRadii) {
+          const double vx_max =
+              a >= 0 ? Limit(limits, Direction::kForward) : Limit(limits, Direction::kBackward);
+          points.push_back({r * a / n * vx_max, r * b / n * Limit(limits, Direction::kSideways),
+                            r * c / n * Limit(limits, Direction::kTurning)});
+        }
+      }
+    }
+  }
+  return points;
+}
+
+SoakTimeline GridTimeline(const SpeedLimits& limits, const Pose2& v) {
+  SoakTimeline tl;
+  tl.duration_s = 2.0 * kGridHoldS;
+  SoakCommand hold;
+  hold.t = 0.0;
+  hold.request.mode = WalkRequest::Mode::kSpeed;
+  hold.request.id = 2;
+  hold.request.speed = v;
+  SoakCommand back = hold;
+  back.t = kGridHoldS;
+  back.request.id = 3;
+  back.reversal = true;
+  Pose2 r{-v.x, -v.y, -v.theta};
+  const double n = SpeedRegionNorm(limits, r);
+  if (n > SpeedRegionNorm(limits, v) && n > 0.0) {
+    const double s = SpeedRegionNorm(limits, v) / n;  // the same norm as v
+    r = {r.x * s, r.y * s, r.theta * s};
+  }
+  back.request.speed = r;
+  tl.commands = {hold, back};
+  return tl;
+}
+
 std::string CommandClass(const SpeedLimits& l, const WalkRequest& r) {
   if (r.mode != WalkRequest::Mode::kSpeed) return ModeName(r.mode);
   std::string parts;
@@ -343,6 +385,14 @@ double SoakGameResult::falls_per_hour() const {
 
 SoakGameResult RunSoakGame(const PopulationRobot& robot, std::uint64_t game_seed,
                            const SoakOptions& options) {
+  if (options.grid) {
+    const SpeedLimits limits = ReadSpeedLimits(options.draw_params);
+    const std::vector<Pose2> points = RegionGridPoints(limits);
+    if (game_seed < 1 || game_seed > points.size()) {
+      throw std::invalid_argument("RunSoakGame: no grid point " + std::to_string(game_seed));
+    }
+    return RunSoakTimeline(robot, GridTimeline(limits, points[game_seed - 1]), game_seed, options);
+  }
   const SoakTimeline tl =
       DrawTimeline(ReadSpeedLimits(options.draw_params), ReadStepLimits(options.draw_params),
                    options.minutes * 60.0, options.pushes, game_seed);
@@ -479,15 +529,20 @@ SoakResult RunSoak(const std::vector<PopulationRobot>& robots, const SoakOptions
   if (!(options.minutes > 0.0)) throw std::invalid_argument("RunSoak: minutes must be > 0");
   SoakResult result;
   result.options = options;
+  if (options.grid) {
+    result.options.seeds =
+        static_cast<int>(RegionGridPoints(ReadSpeedLimits(options.draw_params)).size());
+  }
+  const int seeds = result.options.seeds;
   result.robots = robots;
-  const int n = static_cast<int>(robots.size()) * options.seeds;
+  const int n = static_cast<int>(robots.size()) * seeds;
   result.games.resize(n);
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = CpuSeconds();
   std::mutex log_mutex;
   ForEachInParallel(n, std::max(1, options.jobs), [&](int i) {
-    const PopulationRobot& robot = robots[i / options.seeds];
-    const std::uint64_t seed = static_cast<std::uint64_t>(i % options.seeds) + 1;
+    const PopulationRobot& robot = robots[i / seeds];
+    const std::uint64_t seed = static_cast<std::uint64_t>(i % seeds) + 1;
     const auto g0 = std::chrono::steady_clock::now();
     result.games[i] = RunSoakGame(robot, seed, options);
     if (log) {

@@ -84,6 +84,24 @@ struct SoakTimeline {
 SoakTimeline DrawTimeline(const SpeedLimits& limits, const StepLimits& steps, double duration_s,
                           bool pushes, std::uint64_t seed);
 
+/// The region grid (lipmwalk-soak --grid, doc/soak.md): where in the speed region a robot falls,
+/// on fixed requests instead of random games. The points: the 26 directions (a, b, c) with
+/// a, b, c in {-1, 0, 1} (not all 0) of the normalised space (vx / vx_max, vy / vy_max,
+/// vθ / vθ_max), scaled to the ellipsoid norms kGridRadii (vx_max forward or backward by the sign):
+/// 52 points, in that order (direction-major, a slowest, then b, then c; radius fastest).
+inline constexpr std::array<double, 2> kGridRadii = {0.6, 1.0};
+inline constexpr double kGridHoldS = 6.0;  ///< each grid point's request is held this long [s]
+
+/// The grid's speeds for the limits (the comment above).
+std::vector<Pose2> RegionGridPoints(const SpeedLimits& limits);
+
+/// A grid point's game: the speed v from t = 0 for kGridHoldS, then its reversal −v for
+/// kGridHoldS, scaled down to v's ellipsoid norm where −v's is larger (a forward point reversed
+/// backward; a backward point reversed is the exact negation, of smaller norm); the second command
+/// is flagged as a reversal. After a fall during v, the next segment starts
+/// from standing at −v.
+SoakTimeline GridTimeline(const SpeedLimits& limits, const Pose2& v);
+
 /// The ellipsoid norm of a speed: sqrt((vx / vx_max)^2 + (vy / vy_max)^2 + (vθ / vθ_max)^2) with
 /// the configured limits (<= 1: inside the planner's speed ellipsoid).
 double SpeedRegionNorm(const SpeedLimits& limits, const Pose2& speed);
@@ -161,6 +179,10 @@ struct SoakOptions {
   int seeds = 1;          ///< games per robot: seeds 1..seeds
   bool pushes = false;
   int jobs = 1;
+  /// RunSoak: the region grid instead of random games: each robot plays the GridTimeline of
+  /// every RegionGridPoints point of draw_params' limits; the game's seed is the point's index + 1
+  /// (`seeds` is ignored).
+  bool grid = false;
   bool video = false;  ///< RunSoak: render each fall again with video into video_dir
   std::string video_dir;
   Params params;  ///< the engine parameters every run gets (a snapshot)

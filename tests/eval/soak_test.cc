@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <string>
 
 #include "config/params_yaml.h"
@@ -148,6 +149,61 @@ TEST_F(SoakTimelineTest, DrawsInsideTheLimitsWithTheDocumentedShares) {
     }
   }
   EXPECT_TRUE(DrawTimeline(limits_, steps_, 600.0, false, 3).pushes.empty());
+}
+
+// The region grid (--grid): 26 directions x 2 radii, each point at its ellipsoid norm, every sign
+// pattern of (vx, vy, vθ) once per radius; a point's game holds it, then its reversal, scaled down
+// to the point's norm where it would exceed it (the backward limit is below the forward one).
+TEST_F(SoakTimelineTest, RegionGridCoversTheEllipsoidAndReversesEachPoint) {
+  const std::vector<Pose2> points = RegionGridPoints(limits_);
+  ASSERT_EQ(points.size(), 52u);
+  std::set<std::array<int, 4>> patterns;
+  auto sign = [](double v) { return v > 1e-12 ? 1 : (v < -1e-12 ? -1 : 0); };
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Pose2& v = points[i];
+    const double r = kGridRadii[i % 2];
+    EXPECT_NEAR(SpeedRegionNorm(limits_, v), r, 1e-12) << i;
+    patterns.insert({sign(v.x), sign(v.y), sign(v.theta), static_cast<int>(i % 2)});
+    const SoakTimeline tl = GridTimeline(limits_, v);
+    ASSERT_EQ(tl.commands.size(), 2u);
+    EXPECT_EQ(tl.duration_s, 2.0 * kGridHoldS);
+    EXPECT_EQ(tl.commands[0].t, 0.0);
+    EXPECT_EQ(tl.commands[1].t, kGridHoldS);
+    EXPECT_TRUE(tl.pushes.empty());
+    const Pose2& a = tl.commands[0].request.speed;
+    const Pose2& b = tl.commands[1].request.speed;
+    EXPECT_EQ(tl.commands[1].request.mode, WalkRequest::Mode::kSpeed);
+    EXPECT_TRUE(tl.commands[1].reversal);
+    EXPECT_EQ(a.x, v.x);
+    EXPECT_EQ(a.theta, v.theta);
+    if (v.x > 0.0) {
+      EXPECT_NEAR(SpeedRegionNorm(limits_, b), r, 1e-12) << i;  // scaled down to v's norm
+    } else {
+      EXPECT_EQ(b.x, -v.x);  // the exact negation (inside v's norm)
+      EXPECT_EQ(b.y, -v.y);
+      EXPECT_EQ(b.theta, -v.theta);
+      EXPECT_LE(SpeedRegionNorm(limits_, b), r + 1e-12) << i;
+    }
+    EXPECT_EQ(sign(b.x), -sign(v.x));
+    EXPECT_EQ(sign(b.y), -sign(v.y));
+    EXPECT_EQ(sign(b.theta), -sign(v.theta));
+    // the reversal is the negated point scaled along its direction
+    const double k = -b.theta / (v.theta != 0.0 ? v.theta : 1.0);
+    if (v.theta != 0.0) {
+      EXPECT_NEAR(b.y, -k * v.y, 1e-12);
+    }
+  }
+  EXPECT_EQ(patterns.size(), 52u);
+  // forward 0.30 and backward 0.22 m/s: the pure forward point at radius 1 is the limit itself
+  int pure_forward = 0;
+  for (const Pose2& v : points) {
+    if (v.y == 0.0 && v.theta == 0.0 && v.x > 0.0) {
+      ++pure_forward;
+      EXPECT_TRUE(std::abs(v.x - limits_.configured[0]) < 1e-12 ||
+                  std::abs(v.x - 0.6 * limits_.configured[0]) < 1e-12);
+    }
+  }
+  EXPECT_EQ(pure_forward, 2);
 }
 
 TEST_F(SoakTimelineTest, CommandClassesAndReversals) {
