@@ -63,6 +63,7 @@ planner:                         # walk request -> steps
   target_tolerance_xy: 0.01      # [m] target mode: close enough to stop
   target_tolerance_theta: 0.05   # [rad]
   stop_step_max_x: 0.04          # [m] the walk may end directly after a step shorter than this
+  min_phase_duration_ratio: 0.0  # [-] beyond the paper: the corrections may shorten a walk phase to no less than this share of its planned duration (the landing foot moves instead); 0 = off (doc/soak.md)
 
 observer:                        # paper section 3: CoM observer and pendulum correction
   enabled: true                  # false = open loop: the model alone (no correction, no gyro feedback); the measurement is only logged (observer.gyro_odometry stays on)

@@ -117,6 +117,11 @@ struct PlannerParams {
   double target_tolerance_theta = 0.05;
   /// Steps shorter than this (x) may end the walk directly [m].
   double stop_step_max_x = 0.04;
+  /// Beyond the paper (issue 11, doc/soak.md): the corrections (observer, section 3.2) may shorten
+  /// a walk phase to no less than this share of its planned duration; where the re-timed support
+  /// change would come earlier, the landing foot moves instead (the inverse of Algorithm 1,
+  /// within observer.max_step_adjustment; engine::ReplanSuccessor). 0 = off (the paper) [-].
+  double min_phase_duration_ratio = 0.0;
 };
 
 /// Paper section 3: the centre of mass observer and the pendulum correction.
@@ -275,6 +280,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("planner.target_tolerance_xy", pl.target_tolerance_xy, ParamRange{0.001, 0.2}, "m");
   visit("planner.target_tolerance_theta", pl.target_tolerance_theta, ParamRange{0.001, 0.5}, "rad");
   visit("planner.stop_step_max_x", pl.stop_step_max_x, ParamRange{0.0, 0.1}, "m");
+  visit("planner.min_phase_duration_ratio", pl.min_phase_duration_ratio, ParamRange{0.0, 1.0}, "-");
 
   auto& ob = p.observer;
   visit("observer.enabled", ob.enabled, ParamRange{0, 1}, "-");

@@ -118,6 +118,36 @@ bool CatchInsteadOfStop(const pendulum::StepPlanParams& pp, const PendulumPhase&
   return true;
 }
 
+// The floor on a corrected phase's span (ReplanSuccessor): where the re-timed span of the walk
+// phase `slot` is below ratio times its planned span, the successor's lateral step for a support
+// change at the floor (the inverse of Algorithm 1), within max_widening of the requested step;
+// *plan is replaced if that plan is longer.
+void KeepDurationFloor(const pendulum::StepPlanParams& pp, const PhaseSlot& slot, double p_x,
+                       double v_x, const StepPlanRequest& request, double ratio,
+                       double max_widening, StepPlan* plan) {
+  if (!(ratio > 0.0) || !(slot.planned_span > 0.0) || max_widening <= 0.0) return;
+  if (request.next_type != PhaseType::kWalk || plan->current.type != PhaseType::kWalk) return;
+  const PendulumPhase& cur = plan->current;
+  const double span = cur.t_e - cur.t_b;
+  const double floor = ratio * slot.planned_span;
+  if (!(span < floor)) return;
+  const double t_e = cur.t_b + floor;
+  if (!(t_e > cur.t)) return;
+  pendulum::SupportChangeTimingInput in;
+  in.k = cur.k.y();
+  in.x0 = cur.x0.y();
+  in.r = cur.r.y();
+  in.k_next = plan->next.k.y();
+  in.x0_next = plan->next.x0.y();
+  in.r_next = plan->next.r.y();
+  const double s_y = pendulum::CalcStepForSupportChange(in, t_e, nullptr);
+  if (!std::isfinite(s_y) || s_y == 0.0) return;
+  StepPlanRequest longer = request;
+  longer.s.y() = std::clamp(s_y, request.s.y() - max_widening, request.s.y() + max_widening);
+  const StepPlan p = pendulum::PlanStep(pp, slot.pendulum, p_x, v_x, longer);
+  if (p.status == StepPlanStatus::kOk && p.current.t_e - p.current.t_b > span) *plan = p;
+}
+
 }  // namespace
 
 pendulum::StepPlanParams MakeStepPlanParams(const Params& params, double duration, bool balance) {
@@ -164,10 +194,12 @@ bool StartWalk(const Params& params, SupportLeg pivot_leg, const Eigen::Vector2d
   s0.pendulum.t = -params.observer.delay;  // so that the commanded time starts at t_b = 0
   s0.feet = PhaseFeet{pivot_leg, false, Pose2{}, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}};
   s0.duration = duration;
+  s0.planned_span = 0.0;
   PhaseSlot& s1 = queue->slot[1];
   s1.pendulum = plan.next;
   s1.feet = PhaseFeet{OtherLeg(pivot_leg), true, Pose2{}, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}};
   s1.duration = duration;
+  s1.planned_span = 0.0;
   queue->count = 2;
   queue->stop_catch_steps = 0;
   return true;
@@ -197,6 +229,7 @@ Pose2 PlanThirdPhase(const Params& params, const Pose2& step, double duration, b
   PhaseSlot& s2 = queue->slot[2];
   s2.feet = PhaseFeet{support2, !stop, step, Pose2{}, 0.0, 0.0, Pose2{}, TurnWindow{}};
   s2.duration = duration;
+  s2.planned_span = 0.0;
   queue->count = 3;
   if (plan.status != StepPlanStatus::kOk) {
     // keep a consistent (if unplanned) successor: the mirrored phase
@@ -211,6 +244,7 @@ Pose2 PlanThirdPhase(const Params& params, const Pose2& step, double duration, b
     return Pose2{};
   }
   ApplyPlan(params, 1, plan, stop ? 0.0 : step.theta, queue);
+  queue->slot[1].planned_span = queue->slot[1].pendulum.t_e - queue->slot[1].pendulum.t_b;
   return queue->slot[1].feet.next_step;
 }
 
@@ -229,6 +263,10 @@ bool ReplanSuccessor(const Params& params, int i, double p_x, double v_x, bool b
     queue->slot[i + 1].feet.swing = true;  // the stop's feet become a walk phase's
   }
   if (plan.status != StepPlanStatus::kOk) return false;
+  if (balance) {
+    KeepDurationFloor(pp, queue->slot[i], p_x, v_x, request,
+                      params.planner.min_phase_duration_ratio, max_widening, &plan);
+  }
   ApplyPlan(params, i, plan, queue->slot[i].feet.next_step.theta, queue);
   if (i + 2 < queue->count) {
     // the successor was rebuilt at its begin: plan its own support change again

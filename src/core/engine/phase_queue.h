@@ -28,6 +28,9 @@ struct PhaseSlot {
   pendulum::PendulumPhase pendulum;
   PhaseFeet feet;
   double duration = 0.25;  ///< nominal single support duration: sets (x0)_y [s]
+  /// The phase's duration t_e − t_b as planned (PlanThirdPhase), before any correction; 0 where
+  /// unknown (start phases) [s]. The floor of planner.min_phase_duration_ratio refers to it.
+  double planned_span = 0.0;
 };
 
 struct PhaseQueue {
@@ -81,6 +84,14 @@ Pose2 PlanThirdPhase(const Params& params, const Pose2& step, double duration, b
 /// `balance`. If the lateral timing has no solution, the successor's step is widened outwards
 /// (a lateral step adjustment, beyond the paper) up to `max_widening`. Returns false (and changes
 /// nothing) if no plan was found.
+///
+/// Beyond the paper (issue 11, doc/soak.md): with `balance` (a correction), a walk phase whose
+/// re-timed span t_e − t_b falls below planner.min_phase_duration_ratio times its planned_span
+/// keeps that floor where it can: the successor's lateral step becomes the one for which the floor
+/// is the support change (pendulum::CalcStepForSupportChange), within `max_widening` of the
+/// planned step; the plan is taken if it is longer than the re-timed one. The constant CoM offset
+/// of an imperfect robot otherwise re-times every phase shorter (0.21 s for 0.25), and the robot
+/// walks faster than its steps are planned for.
 bool ReplanSuccessor(const Params& params, int i, double p_x, double v_x, bool balance,
                      double max_widening, PhaseQueue* queue);
 

@@ -326,5 +326,56 @@ GTEST_TEST(PhaseQueueTest, StopFromABackwardRunawayEndsAtRestOverTheFeet) {
   }
 }
 
+// doc/soak.md (issue 11): an imperfect robot's constant CoM offset makes the lateral refit move
+// the in-sync phase's time ahead, cycle after cycle, and ReplanSuccessor re-times the support
+// change earlier: phases of 0.21 s for 0.25, and the robot walks faster than its steps are
+// planned for. planner.min_phase_duration_ratio keeps a corrected walk phase at that share of
+// its planned span by moving the landing foot instead (the inverse of Algorithm 1). Here the
+// refit's time jump is applied by hand: slot 0's t and t_b move 30 ms ahead (the span shrinks
+// by exactly that, Algorithm 1 keeping t_e). With the floor 0.95 the re-planned span is the floor
+// (to Algorithm 1's 0.1 ms), the lateral step moves by less than max_widening and the CoM stays
+// continuous; off (0), without room (max_widening 0), or above the floor (a 5 ms jump), the
+// re-timing is the paper's.
+GTEST_TEST(PhaseQueueTest, CorrectionKeepsThePhaseDurationFloor) {
+  const double kJump = 0.03;
+  auto replanned = [&](double ratio, double jump, double max_widening, PhaseQueue* out) {
+    Params params;
+    params.planner.min_phase_duration_ratio = ratio;
+    PhaseQueue q = WalkingQueue(params, 5, 0.05);
+    EXPECT_EQ(q.count, 2);
+    PendulumPhase& ph = q.slot[0].pendulum;
+    ph.t = ph.t_b + 0.06;
+    ph.t += jump;
+    ph.t_b += jump;
+    const ComState com = CalcComState(ph);
+    EXPECT_TRUE(ReplanSuccessor(params, 0, com.p_QC.x(), com.v_QC.x(), true, max_widening, &q));
+    *out = q;
+    return q.slot[0].pendulum.t_e - q.slot[0].pendulum.t_b;
+  };
+  PhaseQueue plain, floored, no_room, small_jump_plain, small_jump_floored;
+  const PhaseQueue walking = WalkingQueue(Params{}, 5, 0.05);
+  const double planned = walking.slot[0].planned_span;
+  ASSERT_NEAR(planned, walking.slot[0].pendulum.t_e - walking.slot[0].pendulum.t_b, kExact);
+  ASSERT_GT(planned, 0.2);
+
+  EXPECT_NEAR(replanned(0.0, kJump, 0.06, &plain), planned - kJump, 1e-4);
+  const double span = replanned(0.95, kJump, 0.06, &floored);
+  EXPECT_NEAR(span, 0.95 * planned, 1e-4);
+  const double moved = floored.slot[1].pendulum.s.y() - plain.slot[1].pendulum.s.y();
+  EXPECT_GT(std::abs(moved), 1e-3);
+  EXPECT_LE(std::abs(floored.slot[1].pendulum.s.y() - walking.slot[1].pendulum.s.y()), 0.06 + 1e-6);
+  ExpectContinuousHandOver(floored.slot[0].pendulum, floored.slot[1].pendulum, "floored");
+  ExpectSamePose(floored.slot[0].feet.next_step, floored.slot[1].feet.step, 0.0, "feet");
+  EXPECT_NEAR(floored.slot[0].pendulum.s.x(), plain.slot[0].pendulum.s.x(), kExact);
+
+  EXPECT_NEAR(replanned(0.95, kJump, 0.0, &no_room), planned - kJump, 1e-4);
+  const double a = replanned(0.0, 0.005, 0.06, &small_jump_plain);
+  const double b = replanned(0.95, 0.005, 0.06, &small_jump_floored);
+  EXPECT_NEAR(a, planned - 0.005, 1e-4);
+  EXPECT_EQ(a, b);
+  ExpectSamePhase(small_jump_plain.slot[1].pendulum, small_jump_floored.slot[1].pendulum, 0.0,
+                  "above the floor: unchanged");
+}
+
 }  // namespace
 }  // namespace lipmwalk::engine
