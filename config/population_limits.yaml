@@ -5,8 +5,11 @@
 # with these (23 falls in 3.0 simulated h, 9 robots, seeds 1-2), all with the paper's observer.
 # With the observer's bias estimate on (the defaults from c537e4c on, doc/soak.md): 16.5 per hour
 # with the default limits (seed 1), 3.7 with these (11 falls in 3.0 simulated h, seeds 1-2).
+# With the phase-duration floor (min_phase_duration_ratio 0.95, doc/soak.md, third round): 1.66 per
+# hour (5 falls in 3.0 simulated h, seeds 1-2); random:3 and random:4 walk the speed they are asked.
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
   max_speed_backward: 0.08
   speed_region_exponent: 1.5
+  min_phase_duration_ratio: 0.95

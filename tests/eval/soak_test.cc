@@ -11,11 +11,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <set>
 #include <string>
 
 #include "config/params_yaml.h"
 #include "sim/engine_controller.h"
+#include "sim/runner.h"
 #include "sim/scenario.h"
 
 namespace lipmwalk::eval {
@@ -377,6 +379,95 @@ TEST(SoakGameTest, BiasEstimateAndPopulationLimitsHoldABackwardRunawayThePapersO
   const SoakGameResult limited = RunSoakTimeline(weak, tl, 1, o);
   EXPECT_EQ(limited.falls.size(), 0u);
   EXPECT_NEAR(limited.simulated_s, kSoakSettleS + 20.0, 0.013);
+}
+
+// config/population_limits.yaml, the overlay that the soak's best figures ran with.
+Params PopulationLimitsParams() {
+  Params params = DefaultParams();
+  const char* root = std::getenv("LIPMWALK_SOURCE_DIR");  // set by CTest; else the cwd
+  config::ApplyParamsFile(
+      std::string(root != nullptr ? root : ".") + "/config/population_limits.yaml", &params);
+  return params;
+}
+
+PopulationRobot RandomRobot(int draw_seed) {
+  PopulationRobot r;
+  r.name = "random:" + std::to_string(draw_seed);
+  r.kind = "random";
+  r.draw_seed = static_cast<std::uint64_t>(draw_seed);
+  return r;
+}
+
+// The true mean forward speed [m/s] from 2 s after the request to the end of a 14 s walk at
+// (vx, 0, 0) from standing (the request at the end of the segment's kSoakSettleS), in the torso's
+// start heading; NaN if the robot fell.
+double TrueForwardSpeed(const PopulationRobot& robot, const Params& params, double vx) {
+  SoakTimeline tl;
+  tl.duration_s = 12.0;
+  tl.commands.resize(1);
+  tl.commands[0].request.mode = WalkRequest::Mode::kSpeed;
+  tl.commands[0].request.speed = {vx, 0.0, 0.0};
+  const std::string yaml =
+      SegmentScenarioYaml(tl, 0.0, VariationYaml(robot), ParamsYaml(params), 1000);
+  sim::RunOptions ro;
+  ro.write_files = false;
+  const double t0 = kSoakSettleS + 2.0;
+  Pose2 first, last;
+  double t_first = -1.0, t_last = -1.0;
+  ro.on_cycle = [&](const sim::CycleRecord& c) {
+    if (c.t < t0) return;
+    if (t_first < 0.0) {
+      first = c.X_0T;
+      t_first = c.t;
+    }
+    last = c.X_0T;
+    t_last = c.t;
+  };
+  const sim::RunResult r = sim::RunScenario(sim::ParseScenario(yaml, "speed.yaml"), ro);
+  if (r.fell || !(t_last > t_first)) return std::numeric_limits<double>::quiet_NaN();
+  const double c = std::cos(first.theta), s = std::sin(first.theta);
+  return (c * (last.x - first.x) + s * (last.y - first.y)) / (t_last - t_first);
+}
+
+// doc/soak.md, the runaway: random:3 and random:4 (the population's robots whose measured CoM
+// sits 7-9 mm ahead of the model's) asked for 0.19 m/s forward walk 0.234 and 0.246 m/s here on
+// main 781481a's planning (planner.min_phase_duration_ratio 0, main bit for bit: the corrections
+// re-time their phases to 0.21 s), 23-29 % faster than asked. With the phase-duration floor of
+// config/population_limits.yaml they walk the request within 10 % (0.186 and 0.178 m/s
+// measured), and the nominal robot's speed at 0.20 m/s stays within 3 % (0.2293 against 0.2295
+// m/s without the floor).
+TEST(SoakGameTest, PhaseDurationFloorKeepsTheRunawayRobotsAtTheRequestedSpeed) {
+  const Params limited = PopulationLimitsParams();
+  ASSERT_GT(limited.planner.min_phase_duration_ratio, 0.0);
+  for (const int seed : {3, 4}) {
+    const double v = TrueForwardSpeed(RandomRobot(seed), limited, 0.19);
+    EXPECT_NEAR(v, 0.19, 0.019) << "random:" << seed;
+  }
+  PopulationRobot nominal;
+  nominal.name = "nominal";
+  nominal.kind = "nominal";
+  Params off = limited;
+  off.planner.min_phase_duration_ratio = 0.0;
+  const double v_on = TrueForwardSpeed(nominal, limited, 0.20);
+  const double v_off = TrueForwardSpeed(nominal, off, 0.20);
+  EXPECT_NEAR(v_on, v_off, 0.03 * v_off);
+}
+
+// The region grid's point 42 ((0.212, 0, -1.13) of the default ellipsoid, clipped by the planner
+// to the population's region): random:1 fell on it at 3.8 s on main 781481a with
+// config/population_limits.yaml of that commit (lipmwalk-soak --grid, doc/soak.md); with the
+// overlay of now it holds the request and its reversal.
+TEST(SoakGameTest, PopulationLimitsHoldAGridPointThatFellOnMain) {
+  SoakOptions o;
+  o.draw_params = DefaultParams();
+  o.params = PopulationLimitsParams();
+  const std::vector<Pose2> points = RegionGridPoints(ReadSpeedLimits(o.draw_params));
+  ASSERT_NEAR(points[41].x, 0.212, 0.001);
+  ASSERT_NEAR(points[41].theta, -1.131, 0.001);
+  const SoakGameResult g = RunSoakTimeline(
+      RandomRobot(1), GridTimeline(ReadSpeedLimits(o.draw_params), points[41]), 42, o);
+  EXPECT_EQ(g.falls.size(), 0u);
+  EXPECT_NEAR(g.simulated_s, kSoakSettleS + 2.0 * kGridHoldS, 0.013);
 }
 
 }  // namespace
