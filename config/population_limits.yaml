@@ -7,9 +7,14 @@
 # with the default limits (seed 1), 3.7 with these (11 falls in 3.0 simulated h, seeds 1-2).
 # With the phase-duration floor (min_phase_duration_ratio 0.95, doc/soak.md, third round): 1.66 per
 # hour (5 falls in 3.0 simulated h, seeds 1-2); random:3 and random:4 walk the speed they are asked.
+# The turn rate 1.0 rad/s: with pushes of 0.5-1.5 N s while walking 10.6 -> 6.6 falls per hour (9
+# robots, seed 1; one push during a 1.33 rad/s turn had felled 4 robots at once), without pushes
+# no change measured (2 falls in 1.5 simulated h, seed 1, with and without). All of it (this file):
+# 4 falls in 3.0 simulated h (1.33 per hour, seeds 1-2), all weak_knees'; the other 8 robots none.
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
   max_speed_backward: 0.08
+  max_turn_rate: 1.0
   speed_region_exponent: 1.5
   min_phase_duration_ratio: 0.95
