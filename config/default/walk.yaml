@@ -73,6 +73,13 @@ observer:                        # paper section 3: CoM observer and pendulum co
   measurement_std_y: 0.020       # [m]
   max_error: 0.010               # [m] measured-minus-expected CoM is clipped to this
   bias_time_constant: 2.0        # [s] beyond the paper: low-pass of the constant measured-minus-expected part, removed from the innovation (0 = off: the paper's observer, whose chasing of a constant error made the soak's imperfect robots run away, doc/soak.md)
+  max_phase_shortening: 0.25     # [s] beyond the paper (issue 12, slow loop): a correction that would shorten the phase by more than this below its duration at its start is not taken (0.25, the range's top: no bound)
+  offset_time_constant: 0.0      # [s] beyond the paper (issue 12, slow loop): integrator on measured-minus-expected CoM that the commanded CoM absorbs (0 = off)
+  max_offset: 0.015              # [m] saturation of that offset per axis
+  duration_ratio_time_constant: 0.0  # [s] beyond the paper: low-pass of executed / planned phase duration; the planner sizes steps with planned x ratio (0 = off)
+  max_duration_change: 0.15      # [-] bound on |duration ratio - 1| (and on each phase's sample)
+  step_ratio_time_constant: 0.0  # [s] beyond the paper: low-pass of measured / commanded forward step (servo lag); the planner's forward step is divided by it (0 = off)
+  max_step_ratio_change: 0.2     # [-] bound on |step ratio - 1| (and on each step's sample)
   step_adjust_ratio: 0.0         # [-] beyond the paper: 0 = a lateral deviation re-times the support change (the paper), 1 = it moves the landing foot instead
   max_step_adjustment: 0.06      # [m] largest change of the next step per correction and axis
   orientation_source: 0          # 0 = the Nao's own torso angles, 1 = lipmwalk's gyro/accelerometer filter

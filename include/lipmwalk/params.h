@@ -133,6 +133,29 @@ struct ObserverParams {
   /// deviations correct the pendulum (0 = off, the paper's observer, whose chasing of a constant
   /// error made imperfect robots run away: doc/soak.md) [s].
   double bias_time_constant = 2.0;
+  /// Beyond the paper (issue 12, the slow loop): the most a correction may shorten the in-sync
+  /// phase below the duration it had when it began (the refit's time jump and Algorithm 1's new
+  /// support change together); a correction beyond is not taken. The range's top, 0.25 s, is no
+  /// bound in practice [s].
+  double max_phase_shortening = 0.25;
+  /// Beyond the paper (issue 12, the slow loop, core/observer/slow_loop.h): time constant of the
+  /// integrator on measured minus expected CoM whose value the commanded CoM absorbs (the target
+  /// moves by −offset, so that the measured CoM sits where the pendulum wants it); 0 = off [s].
+  double offset_time_constant = 0.0;
+  /// Saturation of that offset per axis (a constant bias cannot drive the commanded CoM away) [m].
+  double max_offset = 0.015;
+  /// Beyond the paper: time constant (in seconds of walking) of the executed / planned single
+  /// support duration, with which the planner sizes its steps (the refit's re-timing shortens the
+  /// phases; steps sized for the planned duration walk faster than asked); 0 = off [s].
+  double duration_ratio_time_constant = 0.0;
+  /// Bound on |that ratio − 1| (and on each phase's sample) [-].
+  double max_duration_change = 0.15;
+  /// Beyond the paper: time constant (in seconds of walking) of the measured / commanded forward
+  /// step (measured from the joint angles at each support change: the servos lag, the real steps
+  /// are longer); the planner's forward step is divided by it; 0 = off [s].
+  double step_ratio_time_constant = 0.0;
+  /// Bound on |that ratio − 1| (and on each step's sample) [-].
+  double max_step_ratio_change = 0.2;
   /// Beyond the paper: how a correction absorbs a lateral deviation. 0 = by the support change
   /// time only (Algorithm 1 re-run, the paper); 1 = by the landing point only (the time to the
   /// support change kept, the step s̄_y moved, inverse of Algorithm 1); in between, a mix [-].
@@ -285,6 +308,15 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("observer.measurement_std_y", ob.measurement_std_y, ParamRange{1e-5, 1.0}, "m");
   visit("observer.max_error", ob.max_error, ParamRange{0.0, 0.1}, "m");
   visit("observer.bias_time_constant", ob.bias_time_constant, ParamRange{0.0, 100.0}, "s");
+  visit("observer.max_phase_shortening", ob.max_phase_shortening, ParamRange{0.0, 0.25}, "s");
+  visit("observer.offset_time_constant", ob.offset_time_constant, ParamRange{0.0, 100.0}, "s");
+  visit("observer.max_offset", ob.max_offset, ParamRange{0.0, 0.05}, "m");
+  visit("observer.duration_ratio_time_constant", ob.duration_ratio_time_constant,
+        ParamRange{0.0, 100.0}, "s");
+  visit("observer.max_duration_change", ob.max_duration_change, ParamRange{0.0, 0.5}, "-");
+  visit("observer.step_ratio_time_constant", ob.step_ratio_time_constant, ParamRange{0.0, 100.0},
+        "s");
+  visit("observer.max_step_ratio_change", ob.max_step_ratio_change, ParamRange{0.0, 0.5}, "-");
   visit("observer.step_adjust_ratio", ob.step_adjust_ratio, ParamRange{0.0, 1.0}, "-");
   visit("observer.max_step_adjustment", ob.max_step_adjustment, ParamRange{0.0, 0.1}, "m");
   visit("observer.orientation_source", ob.orientation_source, ParamRange{0, 1}, "-");

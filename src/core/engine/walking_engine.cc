@@ -20,6 +20,7 @@
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
+#include "core/observer/slow_loop.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
 #include "core/pendulum/support_change_timing.h"
@@ -108,6 +109,12 @@ struct WalkingEngine::Impl {
     gyro_yaw = observer::GyroYawState{};
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
+    com_offset = observer::ComOffsetState{};
+    planned_duration = 0.0;
+    duration_ratio = observer::RatioEstimate{};
+    step_ratio_x = observer::RatioEstimate{};
+    duration_ratio_y = observer::RatioEstimate{};
+    sideways_T_next = sideways_T_landing = last_executed = 0.0;
     commanded_phase_id = 0;
     phase_id = 0;
   }
@@ -188,13 +195,17 @@ struct WalkingEngine::Impl {
     in.heading_lead = engine::MeanTorsoLead(NominalTurnWindow());
     double duration = NominalDuration();
     double duration_x = NominalDuration();
+    double duration_used = duration;
     planner::StepPlan plan;
     Pose2 achieved;
     for (int i = 0; i < kDurationIterations; ++i) {
       queue = saved_queue;
       planner = saved_planner;
-      in.duration = duration;
-      in.duration_x = duration_x;
+      // the slow loop (slow_loop.h): steps sized with the duration that will be executed, the
+      // forward step divided by the servos' measured / commanded step ratio (both 1 when off)
+      in.duration = duration * duration_ratio_y.ratio;
+      duration_used = duration;
+      in.duration_x = duration_x * duration_ratio.ratio / step_ratio_x.ratio;
       plan = planner::PlanStep(params.planner, request, in, &planner);
       // the lateral amplitude always comes from the nominal duration (and the step size)
       const double amplitude_duration =
@@ -214,6 +225,8 @@ struct WalkingEngine::Impl {
       if (converged) break;
     }
     if (plan.step_consumed) ++request.next_step;
+    // the step just planned lands at the end of slot 1 (slow loop: UpdateSlowRatios)
+    sideways_T_next = plan.stop ? 0.0 : duration_used;
     // the r_x cap may have shortened the step: the planner accelerates from what was achieved.
     // Where the cap lengthened it (the pendulum was faster than planned), the planner keeps its
     // own speed: taking that one would raise the next step again, a runaway to the reach limit.
@@ -222,6 +235,39 @@ struct WalkingEngine::Impl {
       if (std::abs(v_achieved) < std::abs(planner.speed.x)) planner.speed.x = v_achieved;
     }
     SetSwingShape(&queue.slot[1]);
+  }
+
+  // The slow loop's ratios at a support change (slow_loop.h): the phase's executed over its
+  // planned duration, the measured over the commanded forward step. Walk phases of the closed loop
+  // only; a step shorter than 2 cm or a measured step the odometry finds implausible gives no
+  // sample.
+  void UpdateSlowRatios(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) {
+    const ObserverParams& ob = params.observer;
+    if (!ob.enabled || !measurement_ok || slot.pendulum.type != PhaseType::kWalk) return;
+    const double executed = slot.pendulum.t_e - slot.pendulum.t_b;  // the refit moves t and t_b
+    if (planned_duration > 0.05) {
+      observer::UpdateRatio(executed / planned_duration, executed, ob.duration_ratio_time_constant,
+                            ob.max_duration_change, &duration_ratio);
+    }
+    const Pose2& commanded = slot.feet.next_step;
+    // a sideways step (the outer foot's, every other phase) was sized for 2 T by the planner
+    // (PlanAhead's duration, provisional for the phase after it); the two phases it spans took
+    // the executed durations of this phase and the one before
+    if (std::abs(commanded.y) > 0.02 && sideways_T_landing > 0.05 && last_executed > 0.05) {
+      observer::UpdateRatio(0.5 * (executed + last_executed) / sideways_T_landing, executed,
+                            ob.duration_ratio_time_constant, ob.max_duration_change,
+                            &duration_ratio_y);
+    }
+    last_executed = executed;
+    if (ob.step_ratio_time_constant > 0.0) {
+      const Pose2 m = engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
+      if (m.x != commanded.x || m.y != commanded.y) {
+        if (std::abs(commanded.x) > 0.02) {
+          observer::UpdateRatio(m.x / commanded.x, executed, ob.step_ratio_time_constant,
+                                ob.max_step_ratio_change, &step_ratio_x);
+        }
+      }
+    }
   }
 
   // Kalman step and correction of the in-sync phase (paper sections 3.1, 3.2).
@@ -298,6 +344,15 @@ struct WalkingEngine::Impl {
     if (!ok) {
       queue = saved;  // keep the uncorrected plan
       ++queue.planning_failures;
+    } else if (planned_duration > 0.0) {
+      // the slow loop's retiming bound: a correction that would end the phase more than
+      // observer.max_phase_shortening before its planned duration is not taken (the refit and
+      // Algorithm 1 answer a persistent deviation by ever shorter phases, which walk faster than
+      // asked); the uncorrected plan stays, the next cycle's correction is tried again
+      const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+      if (p0.t_e - p0.t_b < planned_duration - params.observer.max_phase_shortening) {
+        queue = saved;
+      }
     }
   }
 
@@ -388,9 +443,12 @@ struct WalkingEngine::Impl {
       ph.t += dt;
       if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
         const double overshoot = ph.t - ph.t_e;
+        UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok);
+        sideways_T_landing = sideways_T_next;
         X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
         engine::ShiftQueue(&queue);
         queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
+        planned_duration = queue.slot[0].pendulum.t_e - queue.slot[0].pendulum.t_b;
         ++phase_id;
       } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
         // at rest: stand where the stop phase left the CoM
@@ -430,6 +488,11 @@ struct WalkingEngine::Impl {
       const double tau = params.observer.bias_time_constant;
       if (tau > 0.0 && s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
         innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
+      }
+      // the slow loop: the persistent offset, which the commanded CoM absorbs (slow_loop.h)
+      if (params.observer.enabled && s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
+        observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
+                                  params.observer.max_offset, &com_offset);
       }
       const double e = params.observer.max_error;
       const Eigen::Vector2d innovation =
@@ -498,6 +561,9 @@ struct WalkingEngine::Impl {
       target.p_FC = {stand_com.x(), stand_com.y(), params.stance.com_height};
       debug.com_target = ToArray(stand_com);
     }
+    // the slow loop: the commanded CoM absorbs the persistent offset (zero when off)
+    target.p_FC.x() -= com_offset.offset.x();
+    target.p_FC.y() -= com_offset.offset.y();
     target.torso_yaw = 0.5 * (target.left.yaw + target.right.yaw);
     target.torso_pitch = params.stance.torso_pitch;
     target.torso_roll = engine::CalcTorsoRoll(params.body_motion, target);
@@ -670,6 +736,14 @@ struct WalkingEngine::Impl {
   double commanded_pitch = 0.0;
   Eigen::Vector3d p_FT = Eigen::Vector3d::Zero();             // torso in the commanded frame [m]
   Eigen::Vector2d innovation_bias = Eigen::Vector2d::Zero();  // constant part of x_m - x_e [m]
+  observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
+  observer::RatioEstimate duration_ratio;    // executed / planned single support duration
+  observer::RatioEstimate step_ratio_x;      // measured / commanded forward step
+  observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step
+  double sideways_T_next = 0.0;     // T the planner sized the step landing after slot 1 with [s]
+  double sideways_T_landing = 0.0;  // the same for the step landing at the end of slot 0 [s]
+  double last_executed = 0.0;       // the previous walk phase's executed duration [s]
+  double planned_duration = 0.0;    // the in-sync phase's t_e − t_b when it became slot 0 [s]
   bool p_FT_valid = false;
   int phase_id = 0;            // increments at each support change of the in-sync phase
   int commanded_phase_id = 0;  // phase the last commanded posture was in

@@ -1,0 +1,64 @@
+// The slow loop beyond the paper (issue 12): what a robot does persistently differently from the
+// engine's model, estimated slowly and saturated, so that the fast corrections (the refit, the
+// re-timing, system 9) answer only deviations.
+//
+// Why: on an imperfect robot the measured CoM sits a constant 2-11 mm from the model's (masses,
+// encoder offsets, servo sag), its phases end earlier than planned because every cycle's refit
+// moves the support change forward (0.23-0.24 s instead of 0.25 s), and its servos lag, so that a
+// commanded 50 mm step is a measured 55 mm one. The paper's loop takes all three for transient
+// deviations: the robot walks 1.14-1.24 times the requested speed (doc/balance.md, "The slow
+// loop") and falls where the model alone walks.
+//
+// Three estimates, each switched by its own time constant (0 = off; ObserverParams):
+// - the CoM offset (observer.offset_time_constant, observer.max_offset): an integrator on the
+//   measured minus expected CoM whose value the commanded CoM absorbs (the target moves by −offset,
+//   so that the measured CoM sits where the pendulum wants it); saturated per axis so that a
+//   constant bias the robot cannot follow cannot drive the commanded CoM away;
+// - the phase duration ratio (observer.duration_ratio_time_constant, observer.max_duration_change):
+//   executed over planned single support duration, per phase; the planner sizes the steps with the
+//   duration that will really be executed (planned × ratio);
+// - the step ratio (observer.step_ratio_time_constant, observer.max_step_ratio_change): measured
+//   (from the joint angles at the support change) over commanded forward step, per step; the
+//   planner's forward step is divided by it (the servo lag compensated).
+// Every function is allocation-free and noexcept; units SI.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace lipmwalk::observer {
+
+/// The persistent CoM offset: measured minus expected CoM, in the walking frame Q [m].
+struct ComOffsetState {
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();  ///< [m], what the commanded CoM absorbs
+};
+
+/// One cycle of the offset integrator: offset += min(1, dt/tau) · residual, then each axis clamped
+/// to ±max_offset. `residual` is measured minus expected CoM with the offset already commanded
+/// (the robot's CoM moved by −offset), so that with a constant error d the closed loop
+/// offset' = (d − offset) / tau converges to d with the time constant tau, and the residual to 0.
+/// tau <= 0 leaves the state unchanged.
+/// @param residual   measured − expected CoM (x, y) in Q [m]
+/// @param dt         cycle time [s]
+/// @param tau        time constant [s]
+/// @param max_offset saturation per axis [m], >= 0
+void UpdateComOffset(const Eigen::Vector2d& residual, double dt, double tau, double max_offset,
+                     ComOffsetState* state) noexcept;
+
+/// A slow, saturated ratio (executed over planned), updated once per event (a phase, a step).
+struct RatioEstimate {
+  double ratio = 1.0;  ///< [-], always within [1 − max_change, 1 + max_change]
+};
+
+/// One event: the sample is first clamped to [1 − max_change, 1 + max_change] (a single pushed
+/// phase cannot move the estimate far), then ratio += min(1, weight/tau) · (sample − ratio), and
+/// the ratio clamped to the same bound. With a constant sample inside the bound and events of
+/// weight w the estimate approaches it as 1 − (1 − w/tau)^n, a time constant of tau (in the
+/// events' weight, e.g. seconds of phase). tau <= 0 or a non-finite sample leaves it unchanged.
+/// @param sample     executed / planned [-]
+/// @param weight     the event's length [s] (e.g. the phase's executed duration)
+/// @param tau        time constant [s]
+/// @param max_change bound on |ratio − 1| [-], in [0, 1)
+void UpdateRatio(double sample, double weight, double tau, double max_change,
+                 RatioEstimate* state) noexcept;
+
+}  // namespace lipmwalk::observer
