@@ -13,8 +13,8 @@ pendulum:               # paper section 2: two alternating 3D linear inverted pe
   pivot_x: 0.015        # [m] optimal pivot x, forward of the support sole origin (below the ankle)
   pivot_x_min: -0.004   # [m] planning cap on r_x, the pivot's offset from pivot_x (paper 2.3: "a few millimetres");
   pivot_x_max: 0.004    # [m]   tighter caps limit the acceleration per step
-  balance_pivot_x_min: -0.015  # [m] cap on r_x (the pivot's offset from pivot_x) while the observer corrects the pendulum
-  balance_pivot_x_max: 0.015   # [m]
+  balance_pivot_x_min: -0.005  # [m] cap on r_x (the pivot's offset from pivot_x) while the observer corrects the pendulum
+  balance_pivot_x_max: 0.005   # [m]
   single_support_duration: 0.25  # [s] nominal phase duration in place; sets (x0)_y = r_y / cosh(k_y T / 2)
 
 stance:
@@ -74,11 +74,11 @@ observer:                        # paper section 3: CoM observer and pendulum co
   max_error: 0.010               # [m] measured-minus-expected CoM is clipped to this
   bias_time_constant: 2.0        # [s] beyond the paper: low-pass of the constant measured-minus-expected part, removed from the innovation (0 = off: the paper's observer, whose chasing of a constant error made the soak's imperfect robots run away, doc/soak.md)
   max_phase_shortening: 0.25     # [s] beyond the paper (issue 12, slow loop): a correction that would shorten the phase by more than this below its duration at its start is not taken (0.25, the range's top: no bound)
-  offset_time_constant: 0.0      # [s] beyond the paper (issue 12, slow loop): integrator on measured-minus-expected CoM that the commanded CoM absorbs (0 = off)
+  offset_time_constant: 2.0      # [s] beyond the paper (issue 12, slow loop): integrator on measured-minus-expected CoM that the commanded CoM absorbs (0 = off)
   max_offset: 0.015              # [m] saturation of that offset per axis
-  duration_ratio_time_constant: 0.0  # [s] beyond the paper: low-pass of executed / planned phase duration; the planner sizes steps with planned x ratio (0 = off)
+  duration_ratio_time_constant: 1.0  # [s] beyond the paper: low-pass of executed / planned phase duration; the planner sizes steps with planned x ratio (0 = off)
   max_duration_change: 0.15      # [-] bound on |duration ratio - 1| (and on each phase's sample)
-  step_ratio_time_constant: 0.0  # [s] beyond the paper: low-pass of measured / commanded forward step (servo lag); the planner's forward step is divided by it (0 = off)
+  step_ratio_time_constant: 1.0  # [s] beyond the paper: low-pass of measured / commanded forward step (servo lag); the planner's forward step is divided by it (0 = off)
   max_step_ratio_change: 0.2     # [-] bound on |step ratio - 1| (and on each step's sample)
   step_adjust_ratio: 0.0         # [-] beyond the paper: 0 = a lateral deviation re-times the support change (the paper), 1 = it moves the landing foot instead
   max_step_adjustment: 0.06      # [m] largest change of the next step per correction and axis

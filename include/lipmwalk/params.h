@@ -32,8 +32,8 @@ struct PendulumParams {
   double pivot_x_min = -0.004;
   double pivot_x_max = 0.004;
   /// Cap on r_x (as above) while the observer corrects the pendulum [m].
-  double balance_pivot_x_min = -0.015;
-  double balance_pivot_x_max = 0.015;
+  double balance_pivot_x_min = -0.005;
+  double balance_pivot_x_max = 0.005;
   /// Nominal single support duration when walking in place; sets the lateral amplitude
   /// (x0)_y = r_y / cosh(k_y * duration / 2) [s].
   double single_support_duration = 0.25;
@@ -141,19 +141,19 @@ struct ObserverParams {
   /// Beyond the paper (issue 12, the slow loop, core/observer/slow_loop.h): time constant of the
   /// integrator on measured minus expected CoM whose value the commanded CoM absorbs (the target
   /// moves by −offset, so that the measured CoM sits where the pendulum wants it); 0 = off [s].
-  double offset_time_constant = 0.0;
+  double offset_time_constant = 2.0;
   /// Saturation of that offset per axis (a constant bias cannot drive the commanded CoM away) [m].
   double max_offset = 0.015;
   /// Beyond the paper: time constant (in seconds of walking) of the executed / planned single
   /// support duration, with which the planner sizes its steps (the refit's re-timing shortens the
   /// phases; steps sized for the planned duration walk faster than asked); 0 = off [s].
-  double duration_ratio_time_constant = 0.0;
+  double duration_ratio_time_constant = 1.0;
   /// Bound on |that ratio − 1| (and on each phase's sample) [-].
   double max_duration_change = 0.15;
   /// Beyond the paper: time constant (in seconds of walking) of the measured / commanded forward
   /// step (measured from the joint angles at each support change: the servos lag, the real steps
   /// are longer); the planner's forward step is divided by it; 0 = off [s].
-  double step_ratio_time_constant = 0.0;
+  double step_ratio_time_constant = 1.0;
   /// Bound on |that ratio − 1| (and on each step's sample) [-].
   double max_step_ratio_change = 0.2;
   /// Beyond the paper: how a correction absorbs a lateral deviation. 0 = by the support change
