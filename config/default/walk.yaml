@@ -13,8 +13,8 @@ pendulum:               # paper section 2: two alternating 3D linear inverted pe
   pivot_x: 0.015        # [m] optimal pivot x, forward of the support sole origin (below the ankle)
   pivot_x_min: -0.004   # [m] planning cap on r_x, the pivot's offset from pivot_x (paper 2.3: "a few millimetres");
   pivot_x_max: 0.004    # [m]   tighter caps limit the acceleration per step
-  balance_pivot_x_min: -0.005  # [m] cap on r_x (the pivot's offset from pivot_x) while the observer corrects the pendulum
-  balance_pivot_x_max: 0.005   # [m]
+  balance_pivot_x_min: -0.015  # [m] cap on r_x (the pivot's offset from pivot_x) while the observer corrects the pendulum
+  balance_pivot_x_max: 0.015   # [m]
   single_support_duration: 0.25  # [s] nominal phase duration in place; sets (x0)_y = r_y / cosh(k_y T / 2)
 
 stance:
@@ -73,6 +73,7 @@ observer:                        # paper section 3: CoM observer and pendulum co
   measurement_std_y: 0.020       # [m]
   max_error: 0.010               # [m] measured-minus-expected CoM is clipped to this
   bias_time_constant: 2.0        # [s] beyond the paper: low-pass of the constant measured-minus-expected part, removed from the innovation (0 = off: the paper's observer, whose chasing of a constant error made the soak's imperfect robots run away, doc/soak.md)
+  accelerating_pivot_cap: 0.005  # [m] beyond the paper (issue 12, slow loop): walking forward (backward) the balance cap on r_x is narrowed to this on the side that accelerates the CoM along the walk (0.015 = the full cap: off)
   max_phase_shortening: 0.25     # [s] beyond the paper (issue 12, slow loop): a correction that would shorten the phase by more than this below its duration at its start is not taken (0.25, the range's top: no bound)
   offset_time_constant: 2.0      # [s] beyond the paper (issue 12, slow loop): integrator on measured-minus-expected CoM that the commanded CoM absorbs (0 = off)
   max_offset: 0.015              # [m] saturation of that offset per axis

@@ -32,8 +32,8 @@ struct PendulumParams {
   double pivot_x_min = -0.004;
   double pivot_x_max = 0.004;
   /// Cap on r_x (as above) while the observer corrects the pendulum [m].
-  double balance_pivot_x_min = -0.005;
-  double balance_pivot_x_max = 0.005;
+  double balance_pivot_x_min = -0.015;
+  double balance_pivot_x_max = 0.015;
   /// Nominal single support duration when walking in place; sets the lateral amplitude
   /// (x0)_y = r_y / cosh(k_y * duration / 2) [s].
   double single_support_duration = 0.25;
@@ -133,6 +133,11 @@ struct ObserverParams {
   /// deviations correct the pendulum (0 = off, the paper's observer, whose chasing of a constant
   /// error made imperfect robots run away: doc/soak.md) [s].
   double bias_time_constant = 2.0;
+  /// Beyond the paper (issue 12, the slow loop): walking forward (backward), the balance cap on
+  /// r_x on the side that accelerates the CoM along the walk (r_x below (above) pivot_x) is
+  /// narrowed to this; the braking side keeps pendulum.balance_pivot_x_*. At or above their
+  /// 0.015 m it is no change [m].
+  double accelerating_pivot_cap = 0.005;
   /// Beyond the paper (issue 12, the slow loop): the most a correction may shorten the in-sync
   /// phase below the duration it had when it began (the refit's time jump and Algorithm 1's new
   /// support change together); a correction beyond is not taken. The range's top, 0.25 s, is no
@@ -308,6 +313,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("observer.measurement_std_y", ob.measurement_std_y, ParamRange{1e-5, 1.0}, "m");
   visit("observer.max_error", ob.max_error, ParamRange{0.0, 0.1}, "m");
   visit("observer.bias_time_constant", ob.bias_time_constant, ParamRange{0.0, 100.0}, "s");
+  visit("observer.accelerating_pivot_cap", ob.accelerating_pivot_cap, ParamRange{0.0, 0.1}, "m");
   visit("observer.max_phase_shortening", ob.max_phase_shortening, ParamRange{0.0, 0.25}, "s");
   visit("observer.offset_time_constant", ob.offset_time_constant, ParamRange{0.0, 100.0}, "s");
   visit("observer.max_offset", ob.max_offset, ParamRange{0.0, 0.05}, "m");

@@ -46,6 +46,18 @@ constexpr double kGyroBiasTimeConstant = 5.0;
 // A step's gyro rotation further than this from the commanded one is implausible [rad] (as the
 // measured step's, gait_geometry.h CalcOdometryStep).
 constexpr double kMaxGyroYawDeviation = 0.2;
+// Above this planned forward speed the accelerating side of the balance pivot cap is narrowed
+// (observer.accelerating_pivot_cap) [m/s].
+constexpr double kPivotCapSpeed = 0.02;
+
+Params WithPivotCap(const Params& p, int direction) {
+  Params q = p;
+  const double cap = p.observer.accelerating_pivot_cap;
+  if (direction > 0)
+    q.pendulum.balance_pivot_x_min = std::max(p.pendulum.balance_pivot_x_min, -cap);
+  if (direction < 0) q.pendulum.balance_pivot_x_max = std::min(p.pendulum.balance_pivot_x_max, cap);
+  return q;
+}
 
 std::array<double, 2> ToArray(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
@@ -72,6 +84,8 @@ bool IsFinite(const MotionOutput& out) noexcept {
 struct WalkingEngine::Impl {
   explicit Impl(const Params& p)
       : params(p),
+        params_forward(WithPivotCap(p, 1)),
+        params_backward(WithPivotCap(p, -1)),
         model(body::MakeBodyModel(p.robot_version == 5 ? body::RobotVersion::kV5
                                                        : body::RobotVersion::kV6)),
         stiffness(engine::MakeStiffness(p.stiffness)) {
@@ -287,6 +301,12 @@ struct WalkingEngine::Impl {
 
     // eqs (15)-(20): the pendulum through the estimate; y by the refit, x by system (9)
     const engine::PhaseQueue saved = queue;
+    // the slow loop's pivot cap: walking forward (backward) the balance cap on r_x is narrowed to
+    // observer.accelerating_pivot_cap on the side that accelerates the CoM along the walk (a pivot
+    // behind (ahead of) the CoM's path); the braking side keeps the full cap
+    const double vx = planner.speed.x;
+    const Params& cp =
+        vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
     pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
     const pendulum::PendulumYRefit refit =
         pendulum::RefitPendulumY(ph.k.y(), ph.r.y(), ey.position, ey.velocity);
@@ -300,7 +320,7 @@ struct WalkingEngine::Impl {
     const Pose2 old_step = queue.slot[0].feet.next_step;
     const engine::PhaseQueue refit_only = queue;
     const double widening = params.observer.max_step_adjustment;
-    bool ok = engine::ReplanSuccessor(params, 0, ex.position, ex.velocity, true, widening, &queue);
+    bool ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, widening, &queue);
     const double lambda = params.observer.step_adjust_ratio;
     if (ok && lambda > 0.0) {
       // beyond the paper: keep (part of) the time left until the support change and move the
@@ -324,7 +344,7 @@ struct WalkingEngine::Impl {
       engine::PhaseQueue adjusted = queue;
       adjusted.slot[1].pendulum.s.y() = s_y;
       adjusted.slot[0].pendulum = refit_only.slot[0].pendulum;
-      if (engine::ReplanSuccessor(params, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
+      if (engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
         queue = adjusted;
       }
     }
@@ -337,7 +357,7 @@ struct WalkingEngine::Impl {
       if (!engine::RetargetSwing(params, new_step, u, kMaxRetargetProgress, &feet)) {
         // too late to move the foot: re-plan without widening and keep the landing point
         queue = refit_only;
-        ok = engine::ReplanSuccessor(params, 0, ex.position, ex.velocity, true, 0.0, &queue);
+        ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &queue);
         if (ok) engine::KeepStep(0, old_step, &queue);
       }
     }
@@ -711,6 +731,8 @@ struct WalkingEngine::Impl {
 
   // parameters and model: immutable
   const Params params;
+  const Params params_forward;   // params with the forward walk's pivot cap (Correct)
+  const Params params_backward;  // and the backward walk's
   const body::BodyModel model;
   const LolaJointArray stiffness;
   JointArray max_joint_step{};  // no-load speed x cycle: the fastest a target may move [rad]
