@@ -573,6 +573,8 @@ struct WalkingEngine::Impl {
       // pendulum.pivot_x ahead of the soles' origins)
       const double max_move = kStandRecentreSpeed * dt;
       stand_com -= stand_com.cwiseMax(-max_move).cwiseMin(max_move);
+      // the slow loop's offset fades the same way: the stand is the stand posture
+      com_offset.offset -= com_offset.offset.cwiseMax(-max_move).cwiseMin(max_move);
       engine::PhaseFeet feet;  // both feet down where the stand frame puts them
       feet.swing = false;
       const engine::FeetPoses poses = engine::CalcFeetPoses(params, feet, 0.0);

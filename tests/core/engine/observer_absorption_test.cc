@@ -63,6 +63,12 @@ Result WalkWithOffset(bool observer, double hip_roll_offset, double torso_roll,
   Params params;
   params.observer.enabled = observer;
   params.observer.bias_time_constant = bias_time_constant;
+  // the bias estimate alone: the slow loop (observer.offset_time_constant, the ratios, the
+  // accelerating pivot cap; slow_loop.h) off, which would absorb the offset itself
+  params.observer.offset_time_constant = 0.0;
+  params.observer.duration_ratio_time_constant = 0.0;
+  params.observer.step_ratio_time_constant = 0.0;
+  params.observer.accelerating_pivot_cap = 0.015;
   // the echo is one cycle late: with that delay the unperturbed innovation is zero (to the CoM
   // placement tolerance), so all that is left is the offset
   params.observer.delay = params.cycle_time;

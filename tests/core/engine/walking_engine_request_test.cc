@@ -312,6 +312,9 @@ GTEST_TEST(WalkingEngineRequestTest, AStartPostureBeyondTheLimitsNeverBecomesATa
 // clears with the first frame that differs.
 GTEST_TEST(WalkingEngineRequestTest, AFrozenFrameWhileWalkingIsDetected) {
   Params params;
+  // the kinematic echo has no servo lag: its joints at a support change are the targets of a
+  // delay ahead, so its "measured" step is not the executed one (slow_loop.h's step ratio off)
+  params.observer.step_ratio_time_constant = 0.0;
   ASSERT_TRUE(params.observer.gyro_odometry);
   // the odometry's translation: the commanded steps (in the echo the measured ones run short by
   // the observer's delay, 60 ms, against the echo's 12 ms)
@@ -471,6 +474,9 @@ WalkRequest SaneRequest(std::mt19937* rng) {
 // rest within a bounded time, and a sane speed walks with nominal phases and speed.
 GTEST_TEST(WalkingEngineRequestTest, HostileRequestsNeverPoisonTheEngine) {
   Params params;
+  // the kinematic echo has no servo lag: its joints at a support change are the targets of a
+  // delay ahead, so its "measured" step is not the executed one (slow_loop.h's step ratio off)
+  params.observer.step_ratio_time_constant = 0.0;
   params.observer.gyro_odometry = false;      // the echo's gyro stays 0
   params.observer.measured_odometry = false;  // the commanded steps (see the frozen frame's test)
   std::mt19937 rng(20261217);

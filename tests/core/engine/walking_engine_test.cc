@@ -726,6 +726,12 @@ std::vector<double> PhaseDurations(const Params& params, int offset_from, int cy
 // where in the gait cycle the two walks are.
 GTEST_TEST(WalkingEngineTest, ConstantComOffsetIsAbsorbedByTheBiasEstimate) {
   Params params;
+  // the bias estimate alone: the slow loop (observer.offset_time_constant, the ratios, the
+  // accelerating pivot cap; slow_loop.h) off, which would absorb the offset itself
+  params.observer.offset_time_constant = 0.0;
+  params.observer.duration_ratio_time_constant = 0.0;
+  params.observer.step_ratio_time_constant = 0.0;
+  params.observer.accelerating_pivot_cap = 0.015;
   params.observer.delay = params.cycle_time;  // the echo's lag: no innovation without the offset
   const int cycles_per_step =
       static_cast<int>(params.pendulum.single_support_duration / params.cycle_time);
