@@ -48,7 +48,7 @@ GTEST_TEST(SlowLoopSimTest, WalksThirtyCentimetresPerSecondWithAHipRollOffset) {
 // Issue 12's speed tracking: the true speed over the last 10 s of a 12 s walk within 5 % of the
 // request. main (seed 1): forward 0.10 / 0.20 / 0.30 m/s walked 1.19 / 1.14 / 1.24 times the
 // request, sideways 0.10 m/s 1.11; turning 1.0 rad/s 1.01 (within it already). Now 1.01 / 1.00 /
-// 1.01, 0.98 and 1.04 (seed 1).
+// 1.01, 0.98 and 1.03 (seed 1).
 GTEST_TEST(SlowLoopSimTest, TracksTheRequestedSpeedWithinFivePercent) {
   const Pose2 requests[] = {
       {0.10, 0.0, 0.0}, {0.20, 0.0, 0.0}, {0.30, 0.0, 0.0}, {0.0, 0.10, 0.0}, {0.0, 0.0, 1.0}};
