@@ -310,6 +310,11 @@ TEST(SoakGameTest, BiasEstimateAndPopulationLimitsHoldABackwardRunawayThePapersO
   EXPECT_NEAR(defaults.simulated_s, kSoakSettleS + 20.0, 0.013);
   SoakOptions paper = o;
   paper.params.observer.bias_time_constant = 0.0;
+  // the paper's observer has no slow loop either (issue 12, slow_loop.h), which holds this walk too
+  paper.params.observer.offset_time_constant = 0.0;
+  paper.params.observer.duration_ratio_time_constant = 0.0;
+  paper.params.observer.step_ratio_time_constant = 0.0;
+  paper.params.observer.accelerating_pivot_cap = 0.015;
   const SoakGameResult chased = RunSoakTimeline(weak, tl, 1, paper);
   ASSERT_GE(chased.falls.size(), 1u);
   EXPECT_EQ(chased.falls[0].command_class, "speed back+left");
