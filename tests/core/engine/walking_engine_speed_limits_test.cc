@@ -65,7 +65,7 @@ GTEST_TEST(WalkingEngineSpeedLimitsTest, NoJointTargetOutrunsItsMotorAtAnyReques
     for (const Pose2& v : requests) {
       const Worst worst = WalkAndStop(observer, v);
       EXPECT_LE(worst.ratio, 1.0 + 1e-9) << "speed (" << v.x << ", " << v.y << ", " << v.theta
-                                         << ") observer " << observer << ": " << worst.where;
+                                  << ") observer " << observer << ": " << worst.where;
     }
   }
 }
