@@ -22,6 +22,7 @@
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
 #include "core/odometry/odometry_model.h"
+#include "core/observer/slow_loop.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
 #include "core/pendulum/support_change_timing.h"
@@ -51,6 +52,18 @@ constexpr observer::GyroBiasParams kGyroBias{};
 // A measured step rotation further than this from the commanded one is a foot not down [rad] (as
 // gait_geometry.h CalcOdometryStep's translation check).
 constexpr double kMaxMeasuredYawDeviation = 0.2;
+// Above this planned forward speed the accelerating side of the balance pivot cap is narrowed
+// (observer.accelerating_pivot_cap) [m/s].
+constexpr double kPivotCapSpeed = 0.02;
+
+Params WithPivotCap(const Params& p, int direction) {
+  Params q = p;
+  const double cap = p.observer.accelerating_pivot_cap;
+  if (direction > 0)
+    q.pendulum.balance_pivot_x_min = std::max(p.pendulum.balance_pivot_x_min, -cap);
+  if (direction < 0) q.pendulum.balance_pivot_x_max = std::min(p.pendulum.balance_pivot_x_max, cap);
+  return q;
+}
 
 std::array<double, 2> ToArray(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
@@ -80,6 +93,8 @@ bool IsFinite(const MotionOutput& out) noexcept {
 struct WalkingEngine::Impl {
   explicit Impl(const Params& p)
       : params(p),
+        params_forward(WithPivotCap(p, 1)),
+        params_backward(WithPivotCap(p, -1)),
         model(body::MakeBodyModel(p.robot_version == 5 ? body::RobotVersion::kV5
                                                        : body::RobotVersion::kV6)),
         stiffness(engine::MakeStiffness(p.stiffness)) {
@@ -119,6 +134,12 @@ struct WalkingEngine::Impl {
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
     reaction = engine::PushReactionState{};
+    com_offset = observer::ComOffsetState{};
+    planned_duration = 0.0;
+    duration_ratio = observer::RatioEstimate{};
+    step_ratio_x = observer::RatioEstimate{};
+    duration_ratio_y = observer::RatioEstimate{};
+    sideways_T_next = sideways_T_landing = last_executed = 0.0;
     commanded_phase_id = 0;
     phase_id = 0;
     engine::SetArmsAndHead(params.stance, 0.0, &upper_q);
@@ -136,7 +157,7 @@ struct WalkingEngine::Impl {
         params = param_to;
         param_progress = 1.0;
         stand_q = pending_stand_q;
-        stiffness = engine::MakeStiffness(params.stiffness);
+        DeriveFromParams();
         return;
       }
       if (walk_state == WalkState::kStanding || phase_id != param_phase_at_request) {
@@ -150,8 +171,16 @@ struct WalkingEngine::Impl {
     if (param_progress < 1.0) {
       param_progress = std::min(1.0, param_progress + param_to.cycle_time / kParamBlendDuration);
       InterpolateParams(param_from, param_to, engine::Blend(param_progress), &params);
-      stiffness = engine::MakeStiffness(params.stiffness);
+      DeriveFromParams();
     }
+  }
+
+  // What the engine keeps derived from `params` (the constructor's initialisers; again after a
+  // run-time change).
+  void DeriveFromParams() {
+    params_forward = WithPivotCap(params, 1);
+    params_backward = WithPivotCap(params, -1);
+    stiffness = engine::MakeStiffness(params.stiffness);
   }
 
   // The head and arm targets of this cycle (walk_request.h UpperBodyRequest): the request's where
@@ -312,13 +341,17 @@ struct WalkingEngine::Impl {
     in.heading_lead = engine::MeanTorsoLead(NominalTurnWindow());
     double duration = NominalDuration();
     double duration_x = NominalDuration();
+    double duration_used = duration;
     planner::StepPlan plan;
     Pose2 achieved;
     for (int i = 0; i < kDurationIterations; ++i) {
       queue = saved_queue;
       planner = saved_planner;
-      in.duration = duration;
-      in.duration_x = duration_x;
+      // the slow loop (slow_loop.h): steps sized with the duration that will be executed, the
+      // forward step divided by the servos' measured / commanded step ratio (both 1 when off)
+      in.duration = duration * duration_ratio_y.ratio;
+      duration_used = duration;
+      in.duration_x = duration_x * duration_ratio.ratio / step_ratio_x.ratio;
       plan = planner::PlanStep(params.planner, request, in, &planner);
       // the lateral amplitude always comes from the nominal duration (and the step size)
       const double amplitude_duration =
@@ -338,6 +371,8 @@ struct WalkingEngine::Impl {
       if (converged) break;
     }
     if (plan.step_consumed) ++request.next_step;
+    // the step just planned lands at the end of slot 1 (slow loop: UpdateSlowRatios)
+    sideways_T_next = plan.stop ? 0.0 : duration_used;
     // the r_x cap may have shortened the step: the planner accelerates from what was achieved.
     // Where the cap lengthened it (the pendulum was faster than planned), the planner keeps its
     // own speed: taking that one would raise the next step again, a runaway to the reach limit.
@@ -346,6 +381,39 @@ struct WalkingEngine::Impl {
       if (std::abs(v_achieved) < std::abs(planner.speed.x)) planner.speed.x = v_achieved;
     }
     SetSwingShape(&queue.slot[1]);
+  }
+
+  // The slow loop's ratios at a support change (slow_loop.h): the phase's executed over its
+  // planned duration, the measured over the commanded forward step. Walk phases of the closed loop
+  // only; a step shorter than 2 cm or a measured step the odometry finds implausible gives no
+  // sample.
+  void UpdateSlowRatios(const engine::PhaseSlot& slot, const Pose2& X_LR, bool measurement_ok) {
+    const ObserverParams& ob = params.observer;
+    if (!ob.enabled || !measurement_ok || slot.pendulum.type != PhaseType::kWalk) return;
+    const double executed = slot.pendulum.t_e - slot.pendulum.t_b;  // the refit moves t and t_b
+    if (planned_duration > 0.05) {
+      observer::UpdateRatio(executed / planned_duration, executed, ob.duration_ratio_time_constant,
+                            ob.max_duration_change, &duration_ratio);
+    }
+    const Pose2& commanded = slot.feet.next_step;
+    // a sideways step (the outer foot's, every other phase) was sized for 2 T by the planner
+    // (PlanAhead's duration, provisional for the phase after it); the two phases it spans took
+    // the executed durations of this phase and the one before
+    if (std::abs(commanded.y) > 0.02 && sideways_T_landing > 0.05 && last_executed > 0.05) {
+      observer::UpdateRatio(0.5 * (executed + last_executed) / sideways_T_landing, executed,
+                            ob.duration_ratio_time_constant, ob.max_duration_change,
+                            &duration_ratio_y);
+    }
+    last_executed = executed;
+    if (ob.step_ratio_time_constant > 0.0) {
+      const Pose2 m = engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
+      if (m.x != commanded.x || m.y != commanded.y) {
+        if (std::abs(commanded.x) > 0.02) {
+          observer::UpdateRatio(m.x / commanded.x, executed, ob.step_ratio_time_constant,
+                                ob.max_step_ratio_change, &step_ratio_x);
+        }
+      }
+    }
   }
 
   // Kalman step and correction of the in-sync phase (paper sections 3.1, 3.2).
@@ -365,6 +433,12 @@ struct WalkingEngine::Impl {
 
     // eqs (15)-(20): the pendulum through the estimate; y by the refit, x by system (9)
     const engine::PhaseQueue saved = queue;
+    // the slow loop's pivot cap: walking forward (backward) the balance cap on r_x is narrowed to
+    // observer.accelerating_pivot_cap on the side that accelerates the CoM along the walk (a pivot
+    // behind (ahead of) the CoM's path); the braking side keeps the full cap
+    const double vx = planner.speed.x;
+    const Params& cp =
+        vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
     pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
     const pendulum::PendulumYRefit refit =
         pendulum::RefitPendulumY(ph.k.y(), ph.r.y(), ey.position, ey.velocity);
@@ -378,7 +452,7 @@ struct WalkingEngine::Impl {
     const Pose2 old_step = queue.slot[0].feet.next_step;
     const engine::PhaseQueue refit_only = queue;
     const double widening = params.observer.max_step_adjustment;
-    bool ok = engine::ReplanSuccessor(params, 0, ex.position, ex.velocity, true, widening, &queue);
+    bool ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, widening, &queue);
     const double lambda = params.observer.step_adjust_ratio;
     if (ok && lambda > 0.0) {
       // beyond the paper: keep (part of) the time left until the support change and move the
@@ -402,7 +476,7 @@ struct WalkingEngine::Impl {
       engine::PhaseQueue adjusted = queue;
       adjusted.slot[1].pendulum.s.y() = s_y;
       adjusted.slot[0].pendulum = refit_only.slot[0].pendulum;
-      if (engine::ReplanSuccessor(params, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
+      if (engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
         queue = adjusted;
       }
     }
@@ -415,13 +489,22 @@ struct WalkingEngine::Impl {
       if (!engine::RetargetSwing(params, new_step, u, kMaxRetargetProgress, &feet)) {
         // too late to move the foot: re-plan without widening and keep the landing point
         queue = refit_only;
-        ok = engine::ReplanSuccessor(params, 0, ex.position, ex.velocity, true, 0.0, &queue);
+        ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &queue);
         if (ok) engine::KeepStep(0, old_step, &queue);
       }
     }
     if (!ok) {
       queue = saved;  // keep the uncorrected plan
       ++queue.planning_failures;
+    } else if (planned_duration > 0.0) {
+      // the slow loop's retiming bound: a correction that would end the phase more than
+      // observer.max_phase_shortening before its planned duration is not taken (the refit and
+      // Algorithm 1 answer a persistent deviation by ever shorter phases, which walk faster than
+      // asked); the uncorrected plan stays, the next cycle's correction is tried again
+      const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+      if (p0.t_e - p0.t_b < planned_duration - params.observer.max_phase_shortening) {
+        queue = saved;
+      }
     }
   }
 
@@ -516,9 +599,12 @@ struct WalkingEngine::Impl {
       ph.t += dt;
       if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
         const double overshoot = ph.t - ph.t_e;
+        UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok);
+        sideways_T_landing = sideways_T_next;
         X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
         engine::ShiftQueue(&queue);
         queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
+        planned_duration = queue.slot[0].pendulum.t_e - queue.slot[0].pendulum.t_b;
         ++phase_id;
       } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
         // at rest: stand where the stop phase left the CoM; the torso's turn over the stop phase
@@ -565,6 +651,11 @@ struct WalkingEngine::Impl {
       const double tau = params.observer.bias_time_constant;
       if (tau > 0.0 && s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
         innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
+      }
+      // the slow loop: the persistent offset, which the commanded CoM absorbs (slow_loop.h)
+      if (params.observer.enabled && s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
+        observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
+                                  params.observer.max_offset, &com_offset);
       }
       const double e = params.observer.max_error;
       const Eigen::Vector2d innovation =
@@ -634,6 +725,8 @@ struct WalkingEngine::Impl {
       // pendulum.pivot_x ahead of the soles' origins)
       const double max_move = kStandRecentreSpeed * dt;
       stand_com -= stand_com.cwiseMax(-max_move).cwiseMin(max_move);
+      // the slow loop's offset fades the same way: the stand is the stand posture
+      com_offset.offset -= com_offset.offset.cwiseMax(-max_move).cwiseMin(max_move);
       engine::PhaseFeet feet;  // both feet down where the stand frame puts them
       feet.swing = false;
       const engine::FeetPoses poses = engine::CalcFeetPoses(params, feet, 0.0);
@@ -642,6 +735,9 @@ struct WalkingEngine::Impl {
       target.p_FC = {stand_com.x(), stand_com.y(), params.stance.com_height};
       debug.com_target = ToArray(stand_com);
     }
+    // the slow loop: the commanded CoM absorbs the persistent offset (zero when off)
+    target.p_FC.x() -= com_offset.offset.x();
+    target.p_FC.y() -= com_offset.offset.y();
     target.torso_yaw = 0.5 * (target.left.yaw + target.right.yaw);
     target.torso_pitch = params.stance.torso_pitch;
     target.torso_roll = engine::CalcTorsoRoll(params.body_motion, target);
@@ -852,6 +948,8 @@ struct WalkingEngine::Impl {
 
   // parameters (changed only by SetParams, AdvanceParamChange) and model (immutable)
   Params params;
+  Params params_forward;   // params with the forward walk's pivot cap (Correct)
+  Params params_backward;  // and the backward walk's
   const body::BodyModel model;
   LolaJointArray stiffness;
   JointArray max_joint_step{};  // no-load speed x cycle: the fastest a target may move [rad]
@@ -879,6 +977,14 @@ struct WalkingEngine::Impl {
   Eigen::Vector3d p_FT = Eigen::Vector3d::Zero();             // torso in the commanded frame [m]
   Eigen::Vector2d innovation_bias = Eigen::Vector2d::Zero();  // constant part of x_m - x_e [m]
   engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
+  observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
+  observer::RatioEstimate duration_ratio;    // executed / planned single support duration
+  observer::RatioEstimate step_ratio_x;      // measured / commanded forward step
+  observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step
+  double sideways_T_next = 0.0;     // T the planner sized the step landing after slot 1 with [s]
+  double sideways_T_landing = 0.0;  // the same for the step landing at the end of slot 0 [s]
+  double last_executed = 0.0;       // the previous walk phase's executed duration [s]
+  double planned_duration = 0.0;    // the in-sync phase's t_e − t_b when it became slot 0 [s]
   bool p_FT_valid = false;
   int phase_id = 0;            // increments at each support change of the in-sync phase
   int commanded_phase_id = 0;  // phase the last commanded posture was in
