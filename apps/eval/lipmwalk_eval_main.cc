@@ -335,14 +335,7 @@ int main(int argc, char** argv) {
   // place on a terminal, every 10 % or 30 s in a log; the rounds' lines go between
   lipmwalk::exec::ProgressLine progress(std::cerr, ::isatty(STDERR_FILENO) != 0, "lipmwalk-eval",
                                         lipmwalk::exec::SteadySeconds);
-  lipmwalk::exec::InstallProgress(&progress, true);
-  struct Uninstall {
-    lipmwalk::exec::ProgressLine* line;
-    ~Uninstall() {
-      line->Finish();
-      lipmwalk::exec::InstallProgress(nullptr, false);
-    }
-  } uninstall{&progress};
+  const lipmwalk::exec::ScopedProgress installed(&progress, true);
   const auto log = [&progress](const std::string& line) { progress.Log("  " + line); };
   const auto finish = [&progress] { progress.Finish(); };
   if (sensitivity) return RunSensitivityMode(options, out_dir, &ctx, start, log, finish);

@@ -111,14 +111,7 @@ int main(int argc, char** argv) {
     progress.SetTotal(static_cast<std::int64_t>(spec.pso.particles) * spec.pso.iterations *
                           static_cast<std::int64_t>(spec.scenarios.size()),
                       false);
-    lipmwalk::exec::InstallProgress(&progress, false);
-    struct Uninstall {
-      lipmwalk::exec::ProgressLine* line;
-      ~Uninstall() {
-        line->Finish();
-        lipmwalk::exec::InstallProgress(nullptr, false);
-      }
-    } uninstall{&progress};
+    const lipmwalk::exec::ScopedProgress installed(&progress, false);
     tn::TuneOptions options;
     options.threads = threads;
     options.on_generation = [&](int it, const tn::TuneResult& r) {

@@ -104,6 +104,24 @@ class ProgressLine {
 /// nullptr removes it. The line must outlive the installation.
 void InstallProgress(ProgressLine* line, bool batches_add_total);
 
+/// InstallProgress for a scope: installs `line` on construction; on destruction finishes it and
+/// removes it (a program's main holds one over its runs).
+class ScopedProgress {
+ public:
+  ScopedProgress(ProgressLine* line, bool batches_add_total) : line_(line) {
+    InstallProgress(line_, batches_add_total);
+  }
+  ~ScopedProgress() {
+    line_->Finish();
+    InstallProgress(nullptr, false);
+  }
+  ScopedProgress(const ScopedProgress&) = delete;
+  ScopedProgress& operator=(const ScopedProgress&) = delete;
+
+ private:
+  ProgressLine* line_;
+};
+
 /// steady_clock seconds, for ProgressLine::Clock.
 double SteadySeconds();
 

@@ -167,5 +167,22 @@ GTEST_TEST(ProgressTest, InstalledItCountsTheRunsReportedToTheRunObserver) {
   EXPECT_EQ(p.State().done, 5);
 }
 
+GTEST_TEST(ProgressTest, ScopedItCountsWithinItsScopeAndFinishesTheLine) {
+  std::ostringstream out;
+  double now = 0.0;
+  ProgressLine p(out, /*tty=*/true, "t", [&] { return now; });
+  {
+    const ScopedProgress installed(&p, /*batches_add_total=*/true);
+    eval::NotifyRunsDone(3, true);
+    EXPECT_EQ(p.State().done, 3);
+    EXPECT_EQ(out.str().find('\n'), std::string::npos);  // on a terminal: rewritten in place
+  }
+  // finished at the scope's end: the line is closed
+  ASSERT_FALSE(out.str().empty());
+  EXPECT_EQ(out.str().back(), '\n');
+  eval::NotifyRunsDone(7, true);  // removed: not counted
+  EXPECT_EQ(p.State().done, 3);
+}
+
 }  // namespace
 }  // namespace lipmwalk::exec
