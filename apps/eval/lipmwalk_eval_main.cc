@@ -305,6 +305,12 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return cli::InputError(app, e.what());
   }
+  // one progress line on stderr over every run, whatever the mode and the executor
+  // (src/exec/progress.h): in place on a terminal, every 10 % or 30 s in a log; the rounds' lines
+  // go between
+  lipmwalk::exec::ProgressLine progress(std::cerr, ::isatty(STDERR_FILENO) != 0, "lipmwalk-eval",
+                                        lipmwalk::exec::SteadySeconds);
+  const lipmwalk::exec::ScopedProgress installed(&progress, true);
   if (balance) {
     return ev::RunBalanceMode(robots >= 0 ? robots : 8, seeds, quick, jobs, param_files, out_dir,
                               command, ev::GitCommit(SourceDir()), pushes_only);
@@ -331,11 +337,6 @@ int main(int argc, char** argv) {
   ctx.git_commit = ev::GitCommit(SourceDir());
   ctx.cpu_model = ev::CpuModel();
   ctx.nproc = static_cast<int>(std::thread::hardware_concurrency());
-  // one progress line on stderr over every run, whatever the executor (src/exec/progress.h): in
-  // place on a terminal, every 10 % or 30 s in a log; the rounds' lines go between
-  lipmwalk::exec::ProgressLine progress(std::cerr, ::isatty(STDERR_FILENO) != 0, "lipmwalk-eval",
-                                        lipmwalk::exec::SteadySeconds);
-  const lipmwalk::exec::ScopedProgress installed(&progress, true);
   const auto log = [&progress](const std::string& line) { progress.Log("  " + line); };
   const auto finish = [&progress] { progress.Finish(); };
   if (sensitivity) return RunSensitivityMode(options, out_dir, &ctx, start, log, finish);
