@@ -55,9 +55,10 @@ ComPlacementResult PlaceCom(const BodyModel& model, const Eigen::Isometry3d& X_F
   const double m = model.total_mass;
   const double gain = m / (m - 0.5 * (model.leg_mass[0] + model.leg_mass[1]));
 
-  // arms and head do not change during the iteration: their poses once
+  // arms and head do not change during the iteration: their poses once (every evaluation sets
+  // both legs before it uses them)
   LinkPoses poses;
-  CalcLinkPoses(model, *q, &poses);
+  CalcUpperBodyLinkPoses(model, *q, &poses);
 
   // the last evaluation with reachable legs, to fall back to
   bool have_reachable = false;

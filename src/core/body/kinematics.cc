@@ -1,5 +1,7 @@
 #include "core/body/kinematics.h"
 
+#include "core/body/rotation.h"
+
 namespace lipmwalk::body {
 namespace {
 
@@ -10,10 +12,25 @@ constexpr std::array<Link, 2> kWrists = {Link::kLWrist, Link::kRWrist};
 // X_TB(child) = X_TB(parent) * Trans(p_PJ) * Rot(axis, q)
 void CalcChildPose(const JointModel& j, double q, const Eigen::Isometry3d& X_TP,
                    Eigen::Isometry3d* X_TB) {
-  const Eigen::Matrix3d R_PB = Eigen::AngleAxisd(q, j.axis).toRotationMatrix();
-  X_TB->linear() = X_TP.linear() * R_PB;
   X_TB->translation() = X_TP.translation() + X_TP.linear() * j.p_PJ;
+  double sign = 1.0;
+  const int i = CoordinateAxis(j.axis, &sign);
+  if (i >= 0) {
+    // a coordinate axis (every joint but HipYawPitch): two columns turn
+    Eigen::Matrix3d R_TB = X_TP.linear();
+    RotateColumnsAbout(i, sign * q, &R_TB);
+    X_TB->linear() = R_TB;
+  } else {
+    X_TB->linear() = X_TP.linear() * Eigen::AngleAxisd(q, j.axis).toRotationMatrix();
+  }
   X_TB->makeAffine();
+}
+
+// The twelve leg joints: the left leg's six and the right leg's five in one run of the enum, and
+// the coupled kRHipYawPitch at its end.
+bool IsLegJoint(Joint j) {
+  return (Index(j) >= Index(Joint::kLHipYawPitch) && Index(j) <= Index(Joint::kRAnkleRoll)) ||
+         j == Joint::kRHipYawPitch;
 }
 
 }  // namespace
@@ -30,6 +47,20 @@ void CalcLinkPoses(const BodyModel& model, const JointArray& q, LinkPoses* poses
       poses->X_TB[Index(l)].setIdentity();
       continue;
     }
+    const int j = Index(link.moved_by);
+    const JointModel& joint = model.joints[j];
+    CalcChildPose(joint, q[j], poses->X_TB[Index(joint.parent)], &poses->X_TB[Index(l)]);
+  }
+}
+
+void CalcUpperBodyLinkPoses(const BodyModel& model, const JointArray& q, LinkPoses* poses) {
+  for (Link l : model.link_order) {
+    const LinkModel& link = model.links[Index(l)];
+    if (link.is_root) {
+      poses->X_TB[Index(l)].setIdentity();
+      continue;
+    }
+    if (IsLegJoint(link.moved_by)) continue;
     const int j = Index(link.moved_by);
     const JointModel& joint = model.joints[j];
     CalcChildPose(joint, q[j], poses->X_TB[Index(joint.parent)], &poses->X_TB[Index(l)]);

@@ -36,6 +36,11 @@ const std::array<Joint, 6>& LegJoints(Side side);
 /// @param poses out: every link pose in T [m]
 void CalcLinkPoses(const BodyModel& model, const JointArray& q, LinkPoses* poses);
 
+/// Forward kinematics of every link that no leg joint moves (torso, head, arms); the leg entries
+/// of *poses are left as they are. For callers that set the legs themselves (CalcLegLinkPoses
+/// after an IK, as the CoM placement does): the same values as CalcLinkPoses for those links.
+void CalcUpperBodyLinkPoses(const BodyModel& model, const JointArray& q, LinkPoses* poses);
+
 /// Recomputes only the six links of one leg (Pelvis..Foot) from q; the other entries of *poses
 /// are left as they are. X_TB[kTorso] must be the identity (CalcLinkPoses sets it).
 void CalcLegLinkPoses(const BodyModel& model, const JointArray& q, Side side, LinkPoses* poses);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/body/rotation.h"
+
 namespace lipmwalk::body {
 namespace {
 
@@ -19,9 +21,9 @@ constexpr double kMaxTargetDistance = 10.0;
 double Clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
 double Wrap(double a) { return std::remainder(a, kTwoPi); }
 
-Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); }
-Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); }
-Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
+Eigen::Matrix3d Rx(double a) { return RotX(a); }
+Eigen::Matrix3d Ry(double a) { return RotY(a); }
+Eigen::Matrix3d Rz(double a) { return RotZ(a); }
 
 double SideSign(Side side) { return side == Side::kLeft ? 1.0 : -1.0; }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -58,6 +59,32 @@ GTEST_TEST(KinematicsTest, ZeroPoseMatchesTheLinkLengths) {
              Eigen::Vector3d(0.105 + 0.05595 + 0.05775, 0.098 + 0.015, 0.100 - 0.01231), kExact);
   ExpectNear(CalcHandPosition(Model(), poses, Side::kRight),
              Eigen::Vector3d(0.2187, -0.113, 0.08769), kExact);
+}
+
+GTEST_TEST(KinematicsTest, UpperBodyPosesEqualTheWholeTreeAndLeaveTheLegs) {
+  // a pose with every joint away from zero
+  JointArray q{};
+  for (int j = 0; j < kNumJoints; ++j) q[j] = 0.1 + 0.03 * j;
+  LinkPoses all;
+  CalcLinkPoses(Model(), q, &all);
+  LinkPoses upper;
+  const Eigen::Isometry3d marker =
+      Eigen::Translation3d(7.0, 7.0, 7.0) * Eigen::Isometry3d::Identity();
+  for (auto& X : upper.X_TB) X = marker;
+  CalcUpperBodyLinkPoses(Model(), q, &upper);
+  const std::array<Link, 12> legs = {Link::kLPelvis, Link::kLHip,   Link::kLThigh,  Link::kLTibia,
+                                     Link::kLAnkle,  Link::kLFoot,  Link::kRPelvis, Link::kRHip,
+                                     Link::kRThigh,  Link::kRTibia, Link::kRAnkle,  Link::kRFoot};
+  for (int i = 0; i < kNumLinks; ++i) {
+    const bool is_leg = std::find(legs.begin(), legs.end(), static_cast<Link>(i)) != legs.end();
+    const Eigen::Matrix4d expected = is_leg ? marker.matrix() : all.X_TB[i].matrix();
+    // the same arithmetic in the same order: equal, not only near
+    EXPECT_EQ(upper.X_TB[i].matrix(), expected) << "link " << i;
+  }
+  // with both legs added the tree is the whole one
+  CalcLegLinkPoses(Model(), q, Side::kLeft, &upper);
+  CalcLegLinkPoses(Model(), q, Side::kRight, &upper);
+  for (int i = 0; i < kNumLinks; ++i) EXPECT_EQ(upper.X_TB[i].matrix(), all.X_TB[i].matrix());
 }
 
 GTEST_TEST(KinematicsTest, KneesBent60DegreesMatchTheLinkLengths) {
