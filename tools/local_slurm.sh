@@ -79,6 +79,9 @@ ReturnToService=2
 SchedulerType=sched/builtin
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
+# a CPU a finished task frees is refilled at the next scheduling pass: by default up to 3 s later
+# (batch_sched_delay=3; doc/cluster.md, "Throughput on this machine")
+SchedulerParameters=batch_sched_delay=0
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none

@@ -95,6 +95,43 @@ std::vector<eval::RunOutcome> Collect(const std::string& dir,
   return out;
 }
 
+// The text of a file, "" if it cannot be read.
+std::string ReadFileOrEmpty(const std::string& path) {
+  try {
+    return ReadFile(path);
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+// The job id that `sbatch --parsable` printed ("ID" or "ID;cluster" on a line of its own; other
+// lines may be warnings): the digits of the last line that starts with one; "" if none.
+std::string ParsableJobId(const std::string& output) {
+  std::string id;
+  std::size_t at = 0;
+  while (at < output.size()) {
+    std::size_t end = output.find('\n', at);
+    if (end == std::string::npos) end = output.size();
+    const std::string line = output.substr(at, end - at);
+    const std::size_t digits = line.find_first_not_of("0123456789");
+    if (digits != 0 && (digits == std::string::npos || line[digits] == ';' ||
+                        line[digits] == '\r' || line[digits] == ' ')) {
+      id = line.substr(0, digits);
+    }
+    at = end + 1;
+  }
+  return id;
+}
+
+// Whether every job of `jobs` has its result file.
+bool AllResults(const std::vector<std::string>& jobs) {
+  std::error_code ec;
+  for (const std::string& job : jobs) {
+    if (!fs::exists(ResultPathForJob(job), ec)) return false;
+  }
+  return true;
+}
+
 class ThreadExecutor : public Executor {
  public:
   std::vector<eval::RunOutcome> Run(const std::vector<eval::RunSpec>& specs, int workers) override {
@@ -190,10 +227,15 @@ class SlurmExecutor : public Executor {
          from += kMaxArrayTasks * k, ++chunk) {
       const std::size_t to = std::min(pending.size(), from + kMaxArrayTasks * k);
       const std::size_t tasks = (to - from + k - 1) / k;
-      const std::string list = base + "." + std::to_string(chunk) + ".list";
+      const std::string tag = base + "." + std::to_string(chunk);
+      const std::string list = tag + ".list";
       WriteList(list, pending, from, to);
+      // not `sbatch --wait`: it polls the job after 2, 8, 32, 32, ... s (its sleep grows x4 up to
+      // 32 s while below MinJobAge / 2), so an array that is done after 3 s is seen after 10 s,
+      // one done after 11 s after 42 s (doc/cluster.md). Submit, then watch the result files
+      // (every 0.25 s) and the queue (squeue, every 2 s) ourselves.
       std::vector<std::string> argv = {"sbatch",
-                                       "--wait",
+                                       "--parsable",
                                        "--job-name=lipmwalk",
                                        "--array=0-" + std::to_string(tasks - 1),
                                        "--cpus-per-task=" + std::to_string(o_.slurm_cpus),
@@ -202,31 +244,58 @@ class SlurmExecutor : public Executor {
       if (!o_.slurm_partition.empty()) argv.push_back("--partition=" + o_.slurm_partition);
       if (!o_.slurm_time.empty()) argv.push_back("--time=" + o_.slurm_time);
       argv.insert(argv.end(), {script, list});
-      const std::string log = base + ".sbatch.log";
-      const int rc = RunProcess(argv, log, o_.wait_timeout_s, std::ref(count));
-      count();
+      const std::string log = tag + ".sbatch.log";
+      const int rc = RunProcess(argv, log, 120.0);
       if (rc < 0) throw std::runtime_error("executor slurm: cannot start sbatch");
-      if (rc >= 128) {
-        // sbatch killed (the wait timed out): cancel its array, it must not run on unobserved
-        const std::string text = ReadFile(log);
-        const std::string said = "Submitted batch job ";
-        const std::size_t at = text.rfind(said);
-        if (at != std::string::npos) {
-          const std::string id =
-              text.substr(at + said.size(), text.find_first_not_of("0123456789", at + said.size()) -
-                                                (at + said.size()));
-          if (!id.empty()) RunProcess({"scancel", id}, log, 30.0);
-        }
-        throw std::runtime_error("executor slurm: the array did not finish within " +
-                                 std::to_string(o_.wait_timeout_s) + " s (cancelled; see " + log +
-                                 ")");
+      const std::string id = ParsableJobId(ReadFileOrEmpty(log));
+      if (rc != 0 || id.empty()) {
+        throw std::runtime_error("executor slurm: sbatch failed (exit status " +
+                                 std::to_string(rc) + "): " + ReadFileOrEmpty(log));
       }
-      // rc > 0: a task failed or the array was cancelled; Collect names the first run missing
+      const std::vector<std::string> chunk_jobs(pending.begin() + static_cast<std::ptrdiff_t>(from),
+                                                pending.begin() + static_cast<std::ptrdiff_t>(to));
+      WaitForArray(id, chunk_jobs, tag + ".squeue.log", &count);
     }
+    count();
     return Collect(o_.jobs_dir, specs);
   }
 
  private:
+  // Until every job of the array has its result, or the array has left the queue (a task that
+  // failed leaves no result: Collect names it), or wait_timeout_s (then the array is cancelled).
+  void WaitForArray(const std::string& id, const std::vector<std::string>& jobs,
+                    const std::string& squeue_log, ResultCounter* count) const {
+    const auto start = std::chrono::steady_clock::now();
+    auto counted = start, queried = start;
+    for (;;) {
+      if (AllResults(jobs)) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - counted >= std::chrono::seconds(1)) {
+        (*count)();
+        counted = now;
+      }
+      if (now - queried >= std::chrono::seconds(2)) {
+        queried = now;
+        std::error_code ec;
+        fs::remove(squeue_log, ec);
+        // the array's tasks still pending, running or completing; nothing: it has ended
+        const int rc = RunProcess({"squeue", "-h", "-j", id, "-o", "%i"}, squeue_log, 60.0);
+        const std::string out = ReadFileOrEmpty(squeue_log);
+        const bool gone = (rc == 0 && out.find_first_not_of(" \n") == std::string::npos) ||
+                          (rc != 0 && out.find("Invalid job id") != std::string::npos);
+        if (gone) return;
+      }
+      const double waited = std::chrono::duration<double>(now - start).count();
+      if (o_.wait_timeout_s > 0.0 && waited > o_.wait_timeout_s) {
+        RunProcess({"scancel", id}, squeue_log, 30.0);
+        throw std::runtime_error("executor slurm: the array did not finish within " +
+                                 std::to_string(o_.wait_timeout_s) + " s (cancelled job " + id +
+                                 "; see " + squeue_log + ")");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+  }
+
   ExecOptions o_;
 };
 
@@ -287,8 +356,8 @@ std::string WorkerPath(const ExecOptions& o) {
   return "lipmwalk-job";
 }
 
-int RunProcess(const std::vector<std::string>& argv, const std::string& log, double timeout_s,
-               const std::function<void()>& poll) {
+pid_t SpawnProcess(const std::vector<std::string>& argv, const std::string& log) {
+  if (argv.empty()) return -1;
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -300,14 +369,20 @@ int RunProcess(const std::vector<std::string>& argv, const std::string& log, dou
   }
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  // its own process group: a timeout kills it and everything it started
+  // its own process group: a timeout (or the caller) kills it and everything it started
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
   posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = 0;
   const int err = posix_spawnp(&pid, args[0], &actions, &attr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  if (err != 0) return -1;
+  return err != 0 ? -1 : pid;
+}
+
+int RunProcess(const std::vector<std::string>& argv, const std::string& log, double timeout_s,
+               const std::function<void()>& poll) {
+  const pid_t pid = SpawnProcess(argv, log);
+  if (pid < 0) return -1;
   const auto start = std::chrono::steady_clock::now();
   auto polled = start;
   bool terminated = false;

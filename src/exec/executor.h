@@ -5,15 +5,20 @@
 //   parallel  GNU parallel (Debian package `parallel`) runs the worker program `lipmwalk-job` on
 //             each job file, on this machine (-j workers) or on the machines of --sshloginfile
 //             (same paths on every machine: a shared file system).
-//   slurm     one Slurm job array (sbatch --wait --array=0-(n/K-1), chunks of at most 1000
+//   slurm     one Slurm job array (sbatch --parsable --array=0-(n/K-1), chunks of at most 1000
 //             tasks); task i runs lines iK+1..iK+K of the job list (K: runs per task); partition,
-//             time limit and CPUs per task from the options.
+//             time limit and CPUs per task from the options. The executor waits for the array
+//             itself: done when every result file is there (looked for every 0.25 s) or when
+//             squeue (every 2 s) no longer lists the array; not `sbatch --wait`, which polls
+//             after 2, 10, 42, 74, ... s (doc/cluster.md, "Throughput on this machine").
 // Every kind returns the outcomes in the order of the specs, and the same outcomes: a run depends
 // only on its spec (its own simulator and seed), and results are exact (job_file.h).
 // Every kind reports its finished runs to eval::NotifyRunsDone (the progress line, progress.h):
 // the threads as each run ends, GNU parallel and Slurm by the result files that appear (counted
 // once a second while the child runs), and the runs whose result was there already as not run.
 #pragma once
+
+#include <sys/types.h>
 
 #include <functional>
 #include <memory>
@@ -63,6 +68,13 @@ void InstallExecutor(const ExecOptions& options);
 
 /// The worker program's path the options name (ExecOptions::worker).
 std::string WorkerPath(const ExecOptions& options);
+
+/// Starts argv[0] (searched on PATH) with argv in a process group of its own, stdout and stderr
+/// to `log` (appended; empty: inherited), and returns at once without waiting (RunProcess waits;
+/// the test Slurm's daemons, tests/exec/local_slurm.h, are kept running).
+/// @returns its process id (also its group's: kill(-pid, ...) reaches what it started), -1 if
+/// it could not be started
+pid_t SpawnProcess(const std::vector<std::string>& argv, const std::string& log);
 
 /// Runs argv[0] (searched on PATH) with argv, stdout and stderr to `log` (appended; empty:
 /// inherited); kills it (SIGTERM, then SIGKILL) after timeout_s > 0. `poll` (if set) is called

@@ -6,7 +6,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,8 +23,6 @@
 #include "exec/job_file.h"
 #include "tune/tuner.h"
 
-extern char** environ;
-
 namespace lipmwalk::exec::testing {
 namespace fs = std::filesystem;
 
@@ -37,26 +34,12 @@ inline std::string Find(const std::string& name) {
   return "";
 }
 
-// A daemon in the foreground, in its own process group; stopped (SIGTERM, then SIGKILL after 5 s)
-// when the object goes.
+// A daemon in the foreground, in its own process group (SpawnProcess, executor.h); stopped
+// (SIGTERM, then SIGKILL after 5 s) when the object goes.
 class Daemon {
  public:
-  Daemon(const std::vector<std::string>& argv, const std::string& log) {
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attr, 0);
-    if (posix_spawn(&pid_, args[0], &actions, &attr, args.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attr);
-  }
+  Daemon(const std::vector<std::string>& argv, const std::string& log)
+      : pid_(SpawnProcess(argv, log)) {}
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
   ~Daemon() { Stop(); }
@@ -146,6 +129,9 @@ struct LocalSlurm {
                               "/slurmd.pid\nProctrackType=proctrack/linuxproc\nTaskPlugin=task/"
                               "none\nMpiDefault=none\nReturnToService=2\nSchedulerType=sched/"
                               "builtin\nSelectType=select/cons_tres\nSelectTypeParameters=CR_Core\n"
+                              // a CPU that a task frees is refilled at the next scheduling
+                              // pass, by default up to 3 s later (doc/cluster.md)
+                              "SchedulerParameters=batch_sched_delay=0\n"
                               "AccountingStorageType=accounting_storage/none\n"
                               "JobAcctGatherType=jobacct_gather/none\nJobCompType=jobcomp/none\n"
                               "PlugStackConfig=" +

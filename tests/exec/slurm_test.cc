@@ -1,8 +1,8 @@
 // The Slurm executor against a real one-node Slurm that the test starts itself: a munge key and a
 // slurm.conf for this host in a temporary folder, munged, slurmctld and slurmd as foreground
 // processes the test owns (killed at the end, whatever happens), then the study of
-// executor_test through `sbatch --wait --array`. Skipped, with the reason, where it cannot start
-// (not root, the Debian packages slurm-wlm and munge missing, the daemons not coming up).
+// executor_test through `sbatch --parsable --array`. Skipped, with the reason, where it cannot
+// start (not root, the Debian packages slurm-wlm and munge missing, the daemons not coming up).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -69,7 +69,8 @@ GTEST_TEST(SlurmTest, AJobArrayOnAOneNodeSlurmGivesTheThreadPoolsOutcomes) {
     task_logs += e.path().extension() == ".out" ? 1 : 0;  // slurm-<array>_<task>.out
     if (name.size() > 11 && name.substr(name.size() - 11) == ".sbatch.log") {
       ++sbatch_logs;
-      EXPECT_NE(ReadFile(e.path().string()).find("Submitted batch job"), std::string::npos);
+      // sbatch --parsable: the job id
+      EXPECT_NE(ReadFile(e.path().string()).find_first_of("0123456789"), std::string::npos);
     }
   }
   EXPECT_EQ(sbatch_logs, 1);
@@ -94,6 +95,40 @@ GTEST_TEST(SlurmTest, AJobArrayOnAOneNodeSlurmGivesTheThreadPoolsOutcomes) {
   }
   EXPECT_TRUE(drained) << "still queued or running: " << ReadFile(dir + "/squeue.log");
   EXPECT_FALSE(IsComplete(JobPath(o.jobs_dir, "slow")));
+}
+
+// The executor watches its array itself. Through `sbatch --wait` (main 318aef7) it saw an array
+// done only at sbatch's next poll, 2, 10, 42, ... s after the submission (its sleep grows x4 up to
+// 32 s): runs done after 4 s were collected after 10 s, after 11 s after 42 s (doc/cluster.md).
+GTEST_TEST(SlurmTest, TheExecutorReturnsWithinSecondsOfItsArraysLastResult) {
+  LocalSlurm slurm;
+  if (const std::string why = slurm.Start(); !why.empty()) GTEST_SKIP() << why;
+  const std::string& dir = slurm.dir;
+  // a worker that takes 3 s longer: the results come after sbatch's first poll (2 s)
+  const std::string worker = dir + "/slow_worker.sh";
+  WriteFileAtomic(worker,
+                  std::string("#!/bin/sh\nsleep 3\nexec \"") + LIPMWALK_JOB_WORKER + "\" \"$@\"\n");
+  fs::permissions(worker, fs::perms::owner_all, fs::perm_options::replace);
+  ExecOptions o;
+  o.executor = "slurm";
+  o.jobs_dir = dir + "/latency";
+  o.worker = worker;
+  o.slurm_partition = "test";
+  o.wait_timeout_s = 240.0;
+  const std::vector<eval::RunSpec> specs = {Walk("p", 0.1, 4), Walk("q", 0.1, 5)};
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<eval::RunOutcome> out = MakeExecutor(o)->Run(specs, 1);
+  const auto returned = fs::file_time_type::clock::now();
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(out.size(), specs.size());
+  fs::file_time_type newest = fs::file_time_type::min();
+  for (const eval::RunSpec& s : specs) {
+    newest = std::max(newest, fs::last_write_time(ResultPathForJob(JobPath(o.jobs_dir, s.name))));
+  }
+  const double gap_s = std::chrono::duration<double>(returned - newest).count();
+  EXPECT_LT(gap_s, 2.0) << "returned " << gap_s << " s after the last result (" << total_s
+                        << " s in all)";
 }
 
 }  // namespace
