@@ -71,6 +71,15 @@ NoiseVerdict CompareToBaseline(const MetricOverSeeds& base, const MetricOverSeed
   return NoiseVerdict::kWithinNoise;
 }
 
+NoiseVerdict PairedVerdict(const SampleStatistic& diff, double resolution) {
+  if (diff.n == 0 || std::isnan(diff.median)) return NoiseVerdict::kNotMeasured;
+  if (diff.n < 2) return NoiseVerdict::kOneSeed;
+  const double margin = std::isfinite(resolution) && resolution > 0.0 ? resolution : 0.0;
+  if (diff.ci95_lo > margin) return NoiseVerdict::kHigher;
+  if (diff.ci95_hi < -margin) return NoiseVerdict::kLower;
+  return NoiseVerdict::kWithinNoise;
+}
+
 const char* VerdictText(NoiseVerdict v) {
   switch (v) {
     case NoiseVerdict::kWithinNoise:

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/seed_stats.h"
+
 namespace lipmwalk::eval {
 
 /// One metric of one evaluation (metrics.json "seed_statistics").
@@ -37,6 +39,12 @@ enum class NoiseVerdict { kWithinNoise, kHigher, kLower, kOneSeed, kNotMeasured 
 /// kLower when x's whole interval lies above / below base's beyond that; kOneSeed when either
 /// has fewer than 2 seeds.
 NoiseVerdict CompareToBaseline(const MetricOverSeeds& base, const MetricOverSeeds& x);
+
+/// A paired difference x - base over the same seeds (PairedDifference, seed_stats.h; the
+/// sensitivity table): within noise when its 95 % interval reaches 0, or comes within
+/// `resolution` of it (a push search's grid; NaN or 0: none); kHigher / kLower when the whole
+/// interval lies above / below that; kOneSeed with a single pair; kNotMeasured with none.
+NoiseVerdict PairedVerdict(const SampleStatistic& diff, double resolution = 0.0);
 
 /// "within noise", "higher (beyond noise)", "lower (beyond noise)", "one seed", "not measured".
 const char* VerdictText(NoiseVerdict v);

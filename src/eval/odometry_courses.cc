@@ -14,6 +14,7 @@
 #include "eval/report.h"
 #include "eval/run_pool.h"
 #include "eval/scenarios.h"
+#include "eval/seed_stats.h"
 #include "sim/controller_factory.h"
 #include "sim/engine_controller.h"
 #include "sim/runner.h"
@@ -156,7 +157,18 @@ OdometryRun RunJob(const Job& job, const std::string& params_yaml) {
 std::string OdometrySpreadJson(const OdometrySpread& s) {
   return "{\"n\": " + std::to_string(s.n) + ", \"falls\": " + std::to_string(s.falls) +
          ", \"median\": " + Json(s.median) + ", \"p90\": " + Json(s.p90) +
-         ", \"max\": " + Json(s.max) + "}";
+         ", \"max\": " + Json(s.max) + ", \"ci95_lo\": " + Json(s.ci95_lo) +
+         ", \"ci95_hi\": " + Json(s.ci95_hi) + ", \"coverage\": " + Json(s.coverage) + "}";
+}
+
+// "lo .. hi unit (coverage)": the median's 95 % confidence interval of a spread.
+std::string CiText(const OdometrySpread& s, int digits, const std::string& unit) {
+  SampleStatistic st;
+  st.n = s.n;
+  st.ci95_lo = s.ci95_lo;
+  st.ci95_hi = s.ci95_hi;
+  st.coverage = s.coverage;
+  return IntervalText(st, digits) + " " + unit + " (" + CoverageText(st) + ")";
 }
 
 // The values of one item over the runs; a fall or an unfinished course counts as +inf.
@@ -275,6 +287,10 @@ OdometrySpread OdometrySpreadOf(const std::vector<double>& values) {
   s.median = Quantile(values, 0.5);
   s.p90 = Quantile(values, 0.9);
   s.max = *std::max_element(values.begin(), values.end());
+  const SampleStatistic st = MakeSampleStatistic(values);
+  s.ci95_lo = st.ci95_lo;
+  s.ci95_hi = st.ci95_hi;
+  s.coverage = st.coverage;
   return s;
 }
 
@@ -425,22 +441,27 @@ std::string FormatOdometryReport(const OdometryResult& r, const std::string& com
   m += "; " + std::to_string(r.options.seeds) + " seed(s) each; " + std::to_string(r.runs.size()) +
        " runs, " + Fixed(r.simulated_s, 0) + " s simulated in " + Fixed(r.wall_time_s, 1) +
        " s. Closed loop, default sensor noise and bias. Every figure is over the runs (robot x "
-       "seed): the median and the 90th percentile; a fall or a course not finished counts as "
-       "+inf.\n\n";
-  m += "## Targets\n\n| Target (issue 13) | median | p90 | max | reached (median) "
-       "|\n|---|---|---|---|---|\n";
+       "seed): the median, its 95 % confidence interval (the percentile bootstrap of the median "
+       "over the runs, src/eval/seed_stats.h; in brackets the interval's exact probability of "
+       "enclosing the true median, \"ties\" where values tie and it is not stated) and the 90th "
+       "percentile; a fall or a course not finished counts as +inf (an error as large as can "
+       "be: it stays in the sample, and a median or bound that reaches it is inf). The runs of "
+       "one robot share its variation, so the interval over the runs is narrower than one over "
+       "robots would be.\n\n";
+  m += "## Targets\n\n| Target (issue 13) | median | 95 % confidence (coverage) | p90 | max | "
+       "reached (median) |\n|---|---|---|---|---|---|\n";
   const std::vector<CourseSpec> courses = OdometryCourses();
   for (const CourseSpec& c : courses) {
     if (c.length_m > 0.0) {
       const OdometrySpread s =
           OdometrySpreadOf(Values(r, c.name, &OdometryRun::position_error_pct));
       m += "| " + c.name + ": end position error <= 3 % of the distance | " + Fixed(s.median, 2) +
-           " % | " + Fixed(s.p90, 2) + " % | " + Fixed(s.max, 2) + " % | " +
-           (s.median <= 3.0 ? "yes" : "no") + " |\n";
+           " % | " + CiText(s, 2, "%") + " | " + Fixed(s.p90, 2) + " % | " + Fixed(s.max, 2) +
+           " % | " + (s.median <= 3.0 ? "yes" : "no") + " |\n";
     }
     const OdometrySpread h = OdometrySpreadOf(Values(r, c.name, &OdometryRun::heading_error_deg));
     m += "| " + c.name + ": end heading error <= 3 deg | " + Fixed(h.median, 2) + " deg | " +
-         Fixed(h.p90, 2) + " deg | " + Fixed(h.max, 2) + " deg | " +
+         CiText(h, 2, "deg") + " | " + Fixed(h.p90, 2) + " deg | " + Fixed(h.max, 2) + " deg | " +
          (h.median <= 3.0 ? "yes" : "no") + " |\n";
   }
   const OdometrySpread td =
@@ -448,18 +469,19 @@ std::string FormatOdometryReport(const OdometryResult& r, const std::string& com
   const OdometrySpread th =
       OdometrySpreadOf(KindValues(r, OdometryRunKind::kTarget, &OdometryRun::target_heading_rad));
   m += "| target mode: true end within 5 cm of the target | " + Fixed(td.median, 3) + " m | " +
-       Fixed(td.p90, 3) + " m | " + Fixed(td.max, 3) + " m | " +
+       CiText(td, 3, "m") + " | " + Fixed(td.p90, 3) + " m | " + Fixed(td.max, 3) + " m | " +
        (td.median <= 0.05 ? "yes" : "no") + " |\n";
   m += "| target mode: true end heading within 0.05 rad | " + Fixed(th.median, 3) + " rad | " +
-       Fixed(th.p90, 3) + " rad | " + Fixed(th.max, 3) + " rad | " +
+       CiText(th, 3, "rad") + " | " + Fixed(th.p90, 3) + " rad | " + Fixed(th.max, 3) + " rad | " +
        (th.median <= 0.05 ? "yes" : "no") + " |\n";
   for (double v : kDriftSpeeds) {
     const OdometrySpread d =
         OdometrySpreadOf(KindValues(r, OdometryRunKind::kDrift, &OdometryRun::drift_deg_per_s, v));
     if (d.n == 0) continue;
     m += "| heading drift walking straight at " + Fixed(v, 1) +
-         " m/s, |true rate| <= 0.2 deg/s | " + Fixed(d.median, 3) + " deg/s | " + Fixed(d.p90, 3) +
-         " deg/s | " + Fixed(d.max, 3) + " deg/s | " + (d.median <= 0.2 ? "yes" : "no") + " |\n";
+         " m/s, |true rate| <= 0.2 deg/s | " + Fixed(d.median, 3) + " deg/s | " +
+         CiText(d, 3, "deg/s") + " | " + Fixed(d.p90, 3) + " deg/s | " + Fixed(d.max, 3) +
+         " deg/s | " + (d.median <= 0.2 ? "yes" : "no") + " |\n";
   }
   m += "\n## The covariance against the errors\n\nPer course: the RMS of the odometry's own "
        "end-pose standard deviation (MotionOutput::odometry_covariance: sqrt(var x + var y), "
@@ -494,7 +516,8 @@ std::string FormatOdometryReport(const OdometryResult& r, const std::string& com
   }
   m += "\n## Keys (metrics.json, \"odometry\")\n\n"
        "- `courses.<name>.position_error_pct`, `.heading_error_deg`, `.position_error_m`: "
-       "{n, falls, median, p90, max} over the runs of the course: |odometry end - true end| in "
+       "{n, falls, median, p90, max, ci95_lo, ci95_hi, coverage} over the runs of the course: "
+       "|odometry end - true end| in "
        "% of the true path length (once per gait cycle), |wrapped heading difference| [deg], the "
        "same in metres. Courses: straight (5 m), L (3 m, 90 deg on the spot, 2 m; the next "
        "target only once the robot has stood 0.5 s), square (2 m sides, 90 deg after each), "
@@ -506,6 +529,11 @@ std::string FormatOdometryReport(const OdometryResult& r, const std::string& com
        "TargetAccuracyTargets: up to 2 m, any heading) and runs.\n"
        "- `drift_deg_per_s.<speed>`: |true heading rate| walking straight at that speed for 20 s "
        "(least squares from 3 s after the request) [deg/s].\n"
+       "- ci95_lo, ci95_hi: the median's 95 % percentile-bootstrap confidence interval over "
+       "the runs (robot x seed; 2000 resamples, fixed seed); coverage: the exact probability "
+       "that the interval's order statistics enclose the true median (null where values tie). "
+       "The same {n, falls, median, p90, max, ci95_lo, ci95_hi, coverage} for the targets and "
+       "the drift. null: not measured, or +inf (a fall; counted in falls).\n"
        "- `runs[]`: every run (item, robot, seed, fell, completed, ends, errors).\n\n"
        "The paths: odometry_paths.svg (nominal robot, seed 1; solid ground truth, dashed "
        "odometry).\n";

@@ -15,7 +15,8 @@
 //   walked from rest; the true end pose's distance [m] and heading error [rad] to the target.
 // - Heading drift: walking straight at 0.2 and 0.3 m/s for kDriftWalkS; the true heading's rate
 //   [deg/s] (least squares over the cycles from kDriftSettleS after the request to its end).
-// Every figure is over the runs (robot x seed): median and p90 (Quantile, population.h).
+// Every figure is over the runs (robot x seed): median and p90 (Quantile, population.h), and
+// the median's 95 % bootstrap confidence interval (seed_stats.h).
 #pragma once
 
 #include <cstdint>
@@ -120,13 +121,18 @@ struct OdometryRun {
   std::vector<PathSample> path;  ///< courses, seed 1, nominal robot: every 5th cycle
 };
 
-/// Median and p90 of a list (Quantile); n values, f of them non-finite (falls: +inf).
+/// Median and p90 of a list (Quantile); n values, f of them non-finite (falls: +inf). The
+/// median's 95 % percentile-bootstrap interval over the runs (robot x seed) and its exact
+/// coverage (MakeSampleStatistic, seed_stats.h; a fall stays in the sample as +inf).
 struct OdometrySpread {
   int n = 0;
   int falls = 0;
   double median = std::numeric_limits<double>::quiet_NaN();
   double p90 = std::numeric_limits<double>::quiet_NaN();
   double max = std::numeric_limits<double>::quiet_NaN();
+  double ci95_lo = std::numeric_limits<double>::quiet_NaN();
+  double ci95_hi = std::numeric_limits<double>::quiet_NaN();
+  double coverage = std::numeric_limits<double>::quiet_NaN();  ///< NaN where values tie
 };
 OdometrySpread OdometrySpreadOf(const std::vector<double>& values);
 

@@ -331,8 +331,12 @@ EvalResult RunProtocol(const ProtocolOptions& options,
               ++fixed->seeds;
               if (o->result.fell) {
                 ++fixed->falls;
+                fixed->speed_per_seed.push_back(std::numeric_limits<double>::quiet_NaN());
+                fixed->com_error_y_mm_per_seed.push_back(std::numeric_limits<double>::quiet_NaN());
                 continue;
               }
+              fixed->speed_per_seed.push_back(o->result.window.gt_mean_velocity.x);
+              fixed->com_error_y_mm_per_seed.push_back(o->result.window.com_error_y_mm_mean);
               speeds.push_back(o->result.window.gt_mean_velocity.x);
               errors.push_back(o->result.window.com_error_y_mm_mean);
             }

@@ -81,6 +81,10 @@ struct FixedRequestResult {
   /// [m/s], [mm]; NaN if every seed fell.
   double speed_mean = std::numeric_limits<double>::quiet_NaN();
   double com_error_y_mm = std::numeric_limits<double>::quiet_NaN();
+  /// Per seed, in the order of the runs (seed 1 first): the same two, NaN for a seed that fell
+  /// (the sensitivity table's statistics, sensitivity.h).
+  std::vector<double> speed_per_seed;
+  std::vector<double> com_error_y_mm_per_seed;
   bool run() const { return seeds > 0; }
   bool holds() const { return seeds > 0 && falls == 0; }
 };

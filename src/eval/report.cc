@@ -1023,8 +1023,32 @@ std::string FormatSensitivityJson(const std::vector<SensitivityRow>& rows,
   j.Set("push_bisection_steps", Json::Int(o != nullptr ? o->push_bisection_steps : 0));
   Json cases = Json::Array();
   int runs = 0;
-  for (const SensitivityRow& row : rows) {
+  const std::vector<std::vector<SensitivityCell>> cells = SensitivityCells(rows);
+  const auto stat = [](const SampleStatistic& s) {
+    return Json::Object()
+        .Set("median", Json::Number(s.median))
+        .Set("ci95_lo", Json::Number(s.ci95_lo))
+        .Set("ci95_hi", Json::Number(s.ci95_hi))
+        .Set("coverage", Json::Number(s.coverage))
+        .Set("n", Json::Int(s.n))
+        .Set("falls", Json::Int(s.falls));
+  };
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const SensitivityRow& row = rows[i];
     const EvalResult& r = row.result;
+    Json statistics = Json::Object();
+    for (int m = 0; m < kNumSensitivityMetrics; ++m) {
+      const SensitivityCell& c = cells[i][static_cast<std::size_t>(m)];
+      Json per_seed = Json::Array();
+      for (double v : c.per_seed) per_seed.Push(Json::Number(v));
+      Json entry = stat(c.value);
+      entry.Set("per_seed", per_seed).Set("resolution", Json::Number(c.resolution));
+      if (row.c.field != "nominal") {
+        entry.Set("vs_nominal",
+                  stat(c.vs_nominal).Set("verdict", Json::String(VerdictText(c.verdict))));
+      }
+      statistics.Set(SensitivityMetrics()[static_cast<std::size_t>(m)].key, entry);
+    }
     runs += r.runs_total;
     Json loops = Json::Object();
     for (int loop = 0; loop < 2; ++loop) {
@@ -1047,6 +1071,7 @@ std::string FormatSensitivityJson(const std::vector<SensitivityRow>& rows,
             .Set("value", Json::String(row.c.value))
             .Set("variation_yaml", Json::String(sim::FormatRobotVariationYaml(row.c.variation)))
             .Set("results", loops)
+            .Set("statistics", statistics)
             .Set("runs_total", Json::Int(r.runs_total))
             .Set("falls_total", Json::Int(r.falls_total)));
   }
@@ -1066,7 +1091,24 @@ std::string FormatSensitivityReport(const std::vector<SensitivityRow>& rows,
   int runs = 0;
   for (const SensitivityRow& row : rows) runs += row.result.runs_total;
   md << "# Sensitivity of the simulated robot to its imperfections\n\n";
+  md << "Every cell: the median over the noise seeds and its 95 % confidence interval; the "
+        "second table says which differences against the nominal robot are within noise.\n\n";
   md << FormatSensitivityTable(rows) << "\n";
+  md << "## Keys of metrics.json\n\n"
+        "`cases[]`: field, value, variation_yaml, runs_total, falls_total; `results.<closed_loop|"
+        "open_loop>`: forward_speed_mps and forward_com_error_y_mm (means over the seeds that did "
+        "not fall), forward_seeds, forward_falls, lateral_push_held_Ns (the search's largest "
+        "impulse that no seed fell at), lateral_push_resolution_Ns. `statistics.<key>` for the "
+        "keys forward_speed_mps, forward_com_error_y_mm, lateral_push_held_Ns, each "
+        ".closed_loop and .open_loop: the table's cell over the seeds, median, ci95_lo, ci95_hi "
+        "(the 95 % percentile-bootstrap interval of the median), coverage (the interval's exact "
+        "probability of enclosing the true median; null where values tie), n (seeds), falls "
+        "(of them a fall: +inf mm; a fallen seed's speed is 0 and counted in forward_falls), "
+        "per_seed (seed 1 first), resolution (pushes); and, for every case but the nominal, "
+        "vs_nominal: the paired difference case - nominal over the same seeds, median, ci95_lo, "
+        "ci95_hi, coverage, n (pairs), falls (pairs where one side fell), verdict (\"within "
+        "noise\", \"higher (beyond noise)\", \"lower (beyond noise)\", \"one seed\"). null: not "
+        "measured or infinite (a fall).\n\n";
   md << "Runs: " << runs << "; wall time " << Num(ctx.total_wall_s, 0) << " s on " << ctx.nproc
      << " logical CPUs (" << ctx.cpu_model << ").\n\n";
   md << "## Reproduce\n\n- Command: `" << ctx.command << "`\n- Git commit: " << ctx.git_commit

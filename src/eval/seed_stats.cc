@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "eval/bootstrap.h"
@@ -17,6 +18,8 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 void TakeMax(double* best, double v) {
   if (std::isfinite(v) && (std::isnan(*best) || v > *best)) *best = v;
 }
+
+}  // namespace
 
 std::vector<double> RampPerSeed(const SpeedRamp& ramp, int seeds, double scale) {
   std::vector<double> out(static_cast<std::size_t>(seeds), kNaN);
@@ -41,6 +44,8 @@ std::vector<double> PushPerSeed(const PushResult* p, int seeds) {
   return out;
 }
 
+namespace {
+
 std::vector<double> Padded(std::vector<double> v, int seeds) {
   v.resize(static_cast<std::size_t>(seeds), kNaN);
   return v;
@@ -59,17 +64,13 @@ double OrderStatisticCoverage(int n, int i, int j) {
   return sum / std::ldexp(1.0, n);
 }
 
-SeedStatistic MakeSeedStatistic(std::string key, std::string label, std::string unit,
-                                double reported, std::vector<double> per_seed) {
-  SeedStatistic st;
-  st.key = std::move(key);
-  st.label = std::move(label);
-  st.unit = std::move(unit);
-  st.reported = reported;
-  st.per_seed = std::move(per_seed);
+SampleStatistic MakeSampleStatistic(const std::vector<double>& values) {
+  SampleStatistic st;
   std::vector<double> v;
-  for (double x : st.per_seed) {
-    if (std::isfinite(x)) v.push_back(x);
+  for (double x : values) {
+    if (std::isnan(x)) continue;
+    v.push_back(x);
+    st.falls += std::isinf(x) ? 1 : 0;
   }
   st.n = static_cast<int>(v.size());
   if (v.empty()) return st;
@@ -84,6 +85,56 @@ SeedStatistic MakeSeedStatistic(std::string key, std::string label, std::string 
     const int above = static_cast<int>(v.end() - std::upper_bound(v.begin(), v.end(), ci.hi));
     st.coverage = OrderStatisticCoverage(st.n, below + 1, st.n - above);
   }
+  return st;
+}
+
+SampleStatistic PairedDifference(const std::vector<double>& x, const std::vector<double>& base) {
+  std::vector<double> d;
+  for (std::size_t s = 0; s < x.size() && s < base.size(); ++s) {
+    if (std::isnan(x[s]) || std::isnan(base[s])) continue;
+    if (std::isinf(x[s]) && x[s] == base[s]) continue;  // both fell the same way
+    d.push_back(x[s] - base[s]);
+  }
+  return MakeSampleStatistic(d);
+}
+
+std::string IntervalText(const SampleStatistic& s, int digits) {
+  if (std::isnan(s.ci95_lo) || std::isnan(s.ci95_hi)) return "n/a";
+  const auto text = [digits](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    char buf[48];
+    std::snprintf(buf, sizeof(buf), "%.*f", digits,
+                  std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
+    return std::string(buf);
+  };
+  return text(s.ci95_lo) + " .. " + text(s.ci95_hi);
+}
+
+std::string CoverageText(const SampleStatistic& s) {
+  if (s.n == 0) return "-";
+  if (std::isnan(s.coverage)) return "ties";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f %%", 100.0 * s.coverage);
+  return buf;
+}
+
+SeedStatistic MakeSeedStatistic(std::string key, std::string label, std::string unit,
+                                double reported, std::vector<double> per_seed) {
+  SeedStatistic st;
+  st.key = std::move(key);
+  st.label = std::move(label);
+  st.unit = std::move(unit);
+  st.reported = reported;
+  st.per_seed = std::move(per_seed);
+  // a seed without a finite value has none here (the file comment)
+  std::vector<double> finite;
+  for (double x : st.per_seed) finite.push_back(std::isfinite(x) ? x : kNaN);
+  const SampleStatistic s = MakeSampleStatistic(finite);
+  st.n = s.n;
+  st.median = s.median;
+  st.ci95_lo = s.ci95_lo;
+  st.ci95_hi = s.ci95_hi;
+  st.coverage = s.coverage;
   return st;
 }
 

@@ -26,6 +26,11 @@
 // the "95 %" interval is the seeds' range and covers the median three times in four; 5 seeds
 // (93.8 %) or 9 (96 %) come close to 95 %. Where values tie (the pushes' bisection grid) the
 // coverage is not stated (NaN).
+//
+// The same statistic serves the reports whose values are over robots and seeds (SampleStatistic:
+// `lipmwalk-eval --balance`, `--odometry`, `--sensitivity`): MakeSampleStatistic keeps a fall as
+// a value (+inf for an error, 0 for a speed or a push, as the caller puts it) and counts it, and
+// PairedDifference gives the difference of two robots on the same seeds with its interval.
 #pragma once
 
 #include <limits>
@@ -61,6 +66,41 @@ double OrderStatisticCoverage(int n, int i, int j);
 /// its coverage over the finite values.
 SeedStatistic MakeSeedStatistic(std::string key, std::string label, std::string unit,
                                 double reported, std::vector<double> per_seed);
+
+/// A metric over a sample (robots x seeds, robots, or seeds): its median, the 95 % percentile-
+/// bootstrap interval of the median (BootstrapMedianCi95) and that interval's exact coverage
+/// (as SeedStatistic's; NaN where values tie).
+struct SampleStatistic {
+  int n = 0;      ///< values in the sample (falls included)
+  int falls = 0;  ///< of them +-inf: a fall counted as the worst value
+  double median = std::numeric_limits<double>::quiet_NaN();
+  double ci95_lo = std::numeric_limits<double>::quiet_NaN();
+  double ci95_hi = std::numeric_limits<double>::quiet_NaN();
+  double coverage = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The statistic of `values`: NaN entries are not measured and left out; +-inf entries (a fall
+/// as the worst value: +inf for an error) stay in the sample, are ordered as numbers and counted
+/// in `falls` (a median or bound that reaches one is +-inf).
+SampleStatistic MakeSampleStatistic(const std::vector<double>& values);
+
+/// The paired difference x[s] - base[s] (the same seed on two robots; s over the shorter of the
+/// two): the statistic of the differences. A pair with a NaN side is left out, and so is a pair
+/// where both sides are the same infinity (both fell: no difference can be told); a pair where
+/// one side fell is +-inf.
+SampleStatistic PairedDifference(const std::vector<double>& x, const std::vector<double>& base);
+
+/// "lo .. hi" of the interval with `digits` decimals ("n/a" for none; "inf" for a fall).
+std::string IntervalText(const SampleStatistic& s, int digits);
+/// The coverage in per cent ("75 %"), "ties" where it is not stated, "-" for no values.
+std::string CoverageText(const SampleStatistic& s);
+
+/// Per seed: the largest impulse of a push search's trials that the seed held (the file
+/// comment); NaN where the seed held none or p is null.
+std::vector<double> PushPerSeed(const PushResult* p, int seeds);
+/// Per seed: the highest speed the seed measured on a ramp point it did not fall on, times
+/// `scale`; NaN where it has none.
+std::vector<double> RampPerSeed(const SpeedRamp& ramp, int seeds, double scale);
 
 /// Every metric of the single-robot report (the file comment): the four maximum speeds, the
 /// three CoM y-errors, the pushes on the spot and at half speed (closed and open loop), the

@@ -38,19 +38,6 @@ std::string Signed(double v, int digits) {
   return s[0] == '-' || s.find_first_not_of("0.") == std::string::npos ? s : "+" + s;
 }
 
-double PushHeld(const EvalResult& r, bool closed) {
-  const PushResult* p = FindPush(r, PushAxis::kLateral, closed, false);
-  return p == nullptr ? kNaN : p->search.LargestHolding();
-}
-
-// "value (delta)" against the nominal row; "fell" where every seed of it fell.
-std::string Cell(double v, double nominal, int digits, bool fell) {
-  if (fell) return "**fell**";
-  if (!std::isfinite(v)) return "n/a";
-  if (!std::isfinite(nominal)) return Num(v, digits);
-  return Num(v, digits) + " (" + Signed(v - nominal, digits) + ")";
-}
-
 }  // namespace
 
 std::vector<SensitivityCase> SensitivityCases() {
@@ -160,53 +147,153 @@ std::vector<SensitivityRow> RunSensitivity(const std::vector<SensitivityCase>& c
   return rows;
 }
 
+const std::vector<SensitivityMetric>& SensitivityMetrics() {
+  static const std::vector<SensitivityMetric> metrics = {
+      {"forward_speed_mps.closed_loop", "speed closed [m/s]", "m/s", 3, false},
+      {"forward_speed_mps.open_loop", "speed open [m/s]", "m/s", 3, false},
+      {"forward_com_error_y_mm.closed_loop", "CoM y-err closed [mm]", "mm", 2, false},
+      {"forward_com_error_y_mm.open_loop", "CoM y-err open [mm]", "mm", 2, false},
+      {"lateral_push_held_Ns.closed_loop", "lateral push closed [N s]", "N s", 3, true},
+      {"lateral_push_held_Ns.open_loop", "lateral push open [N s]", "N s", 3, true},
+  };
+  return metrics;
+}
+
+std::vector<double> SensitivityPerSeed(const EvalResult& r, int metric) {
+  const int loop = metric % 2;
+  const bool closed = loop == 0;
+  std::vector<double> v;
+  if (metric < 4) {
+    const FixedRequestResult& f = r.fixed_forward[loop];
+    const std::vector<double>& per = metric < 2 ? f.speed_per_seed : f.com_error_y_mm_per_seed;
+    for (double x : per) {
+      // a fall: no speed over the window (0 m/s), the worst CoM error (+inf)
+      v.push_back(std::isnan(x) ? (metric < 2 ? 0.0 : std::numeric_limits<double>::infinity()) : x);
+    }
+    return v;
+  }
+  const PushResult* p = FindPush(r, PushAxis::kLateral, closed, false);
+  if (p == nullptr) return v;
+  for (double x : PushPerSeed(p, r.options.seeds)) v.push_back(std::isnan(x) ? 0.0 : x);
+  return v;
+}
+
+std::vector<std::vector<SensitivityCell>> SensitivityCells(
+    const std::vector<SensitivityRow>& rows) {
+  std::vector<std::vector<SensitivityCell>> cells(rows.size());
+  int nominal = -1;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].c.field == "nominal") nominal = static_cast<int>(i);
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (int m = 0; m < kNumSensitivityMetrics; ++m) {
+      SensitivityCell c;
+      c.per_seed = SensitivityPerSeed(rows[i].result, m);
+      c.value = MakeSampleStatistic(c.per_seed);
+      if (SensitivityMetrics()[static_cast<std::size_t>(m)].push) {
+        const PushResult* p = FindPush(rows[i].result, PushAxis::kLateral, m % 2 == 0, false);
+        if (p != nullptr) c.resolution = p->search.Resolution();
+      }
+      cells[i].push_back(c);
+    }
+  }
+  if (nominal < 0) return cells;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (static_cast<int>(i) == nominal) continue;
+    for (int m = 0; m < kNumSensitivityMetrics; ++m) {
+      SensitivityCell& c = cells[i][static_cast<std::size_t>(m)];
+      const SensitivityCell& n =
+          cells[static_cast<std::size_t>(nominal)][static_cast<std::size_t>(m)];
+      c.vs_nominal = PairedDifference(c.per_seed, n.per_seed);
+      double res = 0.0;
+      for (double r : {c.resolution, n.resolution}) {
+        if (std::isfinite(r) && r > res) res = r;
+      }
+      c.verdict = PairedVerdict(c.vs_nominal, res);
+    }
+  }
+  return cells;
+}
+
 std::string FormatSensitivityTable(const std::vector<SensitivityRow>& rows) {
   std::ostringstream md;
-  const EvalResult* nominal = nullptr;
-  for (const SensitivityRow& r : rows) {
-    if (r.c.field == "nominal") nominal = &r.result;
-  }
-  const auto speed = [](const EvalResult& r, int loop) { return r.fixed_forward[loop].speed_mean; };
-  const auto com = [](const EvalResult& r, int loop) {
-    return r.fixed_forward[loop].com_error_y_mm;
-  };
   const double request = rows.empty() ? kNaN : rows.front().result.fixed_forward[0].request;
   const int seeds = rows.empty() ? 0 : rows.front().result.options.seeds;
+  const std::vector<std::vector<SensitivityCell>> cells = SensitivityCells(rows);
+  const std::vector<SensitivityMetric>& metrics = SensitivityMetrics();
+  std::vector<double> ranks;  // K distinct values: the interval's coverage with K seeds
+  for (int k = 1; k <= seeds; ++k) ranks.push_back(k);
+  const auto name = [](const SensitivityRow& row) {
+    return row.c.field == "nominal" ? std::string("*nominal*") : "`" + row.c.field + "`";
+  };
   md << "*Simulated* (MuJoCo Nao V6, sensor noise on, " << seeds
      << (seeds == 1 ? " seed" : " seeds") << " per point). One field of the robot's variation "
-     << "at a time; in brackets the change against the nominal simulated robot. Forward speed: "
-     << "the true mean over the measured window at a " << Num(request, 2)
-     << " m/s request, mean over the seeds that did not fall; **fell**: a seed fell at that "
-     << "request. CoM y-error: mean |expected - measured| of the CoM's y over the same window. "
-     << "Lateral push: the largest impulse held on the spot (no seed fell), bisection to the "
-     << "resolution given in metrics.json.\n\n";
-  md << "| field | value | speed closed [m/s] | speed open [m/s] | CoM y-err closed [mm] | "
-        "CoM y-err open [mm] | lateral push closed [N s] | lateral push open [N s] | runs fell "
-        "|\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const SensitivityRow& row : rows) {
-    const EvalResult& r = row.result;
-    const bool is_nominal = &r == nominal;
-    const auto ref = [&](double nominal_value) { return is_nominal ? kNaN : nominal_value; };
-    md << "| " << (row.c.field == "nominal" ? "*nominal*" : "`" + row.c.field + "`") << " | "
-       << row.c.value;
-    for (int loop = 0; loop < 2; ++loop) {
-      const FixedRequestResult& f = r.fixed_forward[loop];
-      md << " | "
-         << Cell(speed(r, loop), ref(nominal ? speed(*nominal, loop) : kNaN), 3,
-                 f.run() && !f.holds());
-    }
-    for (int loop = 0; loop < 2; ++loop) {
-      const FixedRequestResult& f = r.fixed_forward[loop];
-      md << " | "
-         << Cell(com(r, loop), ref(nominal ? com(*nominal, loop) : kNaN), 2, f.run() && !f.holds());
-    }
-    for (bool closed : {true, false}) {
-      const double v = PushHeld(r, closed);
-      md << " | "
-         << (std::isfinite(v) ? Cell(v, ref(nominal ? PushHeld(*nominal, closed) : kNaN), 3, false)
-                              : std::string("none held"));
+     << "at a time. Each cell: the median over the seeds and its 95 % confidence interval "
+     << "(percentile bootstrap of the median, src/eval/seed_stats.h; with " << seeds
+     << (seeds == 1 ? " seed" : " seeds")
+     << " and distinct values the exact probability that it encloses the true median is "
+     << CoverageText(MakeSampleStatistic(ranks))
+     << "). Forward speed: the true mean over the measured "
+     << "window at a " << Num(request, 2)
+     << " m/s request; a seed that fell counts as 0 m/s. CoM y-error: mean |expected - "
+        "measured| of the CoM's y over the same window; a seed that fell counts as +inf (inf). "
+        "Lateral push: per seed the largest impulse of the search's trials that the seed held "
+        "(0 if none), on the search's grid (its resolution in metrics.json); the search itself "
+        "bisects on no seed falling. (k fell): k seeds fell at the request.\n\n";
+  md << "| field | value";
+  for (const SensitivityMetric& m : metrics) md << " | " << m.label;
+  md << " | runs fell |\n|---|---";
+  for (std::size_t m = 0; m < metrics.size(); ++m) md << "|---";
+  md << "|---|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const EvalResult& r = rows[i].result;
+    md << "| " << name(rows[i]) << " | " << rows[i].c.value;
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const SampleStatistic& v = cells[i][m].value;
+      md << " | ";
+      if (v.n == 0) {
+        md << "n/a";
+        continue;
+      }
+      md << (std::isinf(v.median) ? std::string("inf") : Num(v.median, metrics[m].digits)) << " ["
+         << IntervalText(v, metrics[m].digits) << "]";
+      if (m < 4) {
+        const int falls = r.fixed_forward[m % 2].falls;
+        if (falls > 0) md << " (" << falls << " fell)";
+      }
     }
     md << " | " << r.falls_total << " / " << r.runs_total << " |\n";
+  }
+  md << "\n**Against the nominal robot.** Per case and metric the paired difference case - "
+        "nominal on the same seeds (same seed, same noise): its median and 95 % confidence "
+        "interval over the seeds (percentile bootstrap of the median of the differences; a "
+        "pair where both fell is left out, one where one fell is +-inf). *within noise*: the "
+        "interval contains 0 (for the pushes: reaches within the search's resolution of 0); "
+        "*higher* / *lower*: the whole interval lies above / below; *one seed*: a single pair, "
+        "no interval.\n\n";
+  md << "| field | value";
+  for (const SensitivityMetric& m : metrics) md << " | " << m.label;
+  md << " |\n|---|---";
+  for (std::size_t m = 0; m < metrics.size(); ++m) md << "|---";
+  md << "|\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].c.field == "nominal") continue;
+    md << "| " << name(rows[i]) << " | " << rows[i].c.value;
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const SensitivityCell& c = cells[i][m];
+      md << " | ";
+      if (c.vs_nominal.n == 0) {
+        md << VerdictText(c.verdict);
+        continue;
+      }
+      const std::string median = std::isinf(c.vs_nominal.median)
+                                     ? std::string(c.vs_nominal.median > 0 ? "+inf" : "-inf")
+                                     : Signed(c.vs_nominal.median, metrics[m].digits);
+      const bool within = c.verdict == NoiseVerdict::kWithinNoise;
+      md << median << " [" << IntervalText(c.vs_nominal, metrics[m].digits) << "] "
+         << (within ? "" : "**") << VerdictText(c.verdict) << (within ? "" : "**");
+    }
+    md << " |\n";
   }
   return md.str();
 }

@@ -6,10 +6,13 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "eval/ablation.h"
 #include "eval/protocol.h"
+#include "eval/seed_stats.h"
 #include "sim/robot_variation.h"
 
 namespace lipmwalk::eval {
@@ -45,9 +48,41 @@ std::vector<SensitivityRow> RunSensitivity(const std::vector<SensitivityCase>& c
                                            const ProtocolOptions& options,
                                            const std::function<void(const std::string&)>& log = {});
 
-/// The markdown table: per case the forward speed at the request and the CoM y-error (closed,
-/// open loop), the lateral push held (closed, open), each with its change against the nominal
-/// row, and the falls. Labelled simulated.
+/// The six metrics of the table, each closed and open loop (index = 2 * kind + loop, loop 0 the
+/// closed): forward speed at the request, CoM y-error there, largest lateral push held on the
+/// spot.
+inline constexpr int kNumSensitivityMetrics = 6;
+struct SensitivityMetric {
+  std::string key;    ///< metrics.json: "forward_speed_mps.closed_loop", ...
+  std::string label;  ///< table header
+  std::string unit;
+  int digits = 3;
+  bool push = false;  ///< per-seed values on the search's grid (its resolution)
+};
+const std::vector<SensitivityMetric>& SensitivityMetrics();
+
+/// One value per seed (seed 1 first) of metric m of a case; a fall is a value: a seed that fell
+/// at the forward request counts as 0 m/s and +inf mm, a seed that held no push of the search as
+/// 0 N s. Empty when the metric was not run.
+std::vector<double> SensitivityPerSeed(const EvalResult& r, int metric);
+
+/// A cell of the table: the metric over the case's seeds (median, 95 % bootstrap interval,
+/// seed_stats.h) and its paired difference against the nominal robot on the same seeds, with
+/// the verdict (PairedVerdict, ablation.h: within noise when the interval of the difference
+/// contains 0, or for a push comes within the search's resolution of it).
+struct SensitivityCell {
+  std::vector<double> per_seed;
+  SampleStatistic value;
+  SampleStatistic vs_nominal;  ///< n = 0 for the nominal row itself (or no nominal row)
+  NoiseVerdict verdict = NoiseVerdict::kNotMeasured;
+  double resolution = std::numeric_limits<double>::quiet_NaN();  ///< pushes [N s]
+};
+/// [row][metric], for the rows against the row whose field is "nominal".
+std::vector<std::vector<SensitivityCell>> SensitivityCells(const std::vector<SensitivityRow>& rows);
+
+/// The markdown tables: per case each metric's median over the seeds and its 95 % confidence
+/// interval, the falls; then per case and metric the paired difference against the nominal
+/// robot with its interval and whether it is within noise. Labelled simulated.
 std::string FormatSensitivityTable(const std::vector<SensitivityRow>& rows);
 
 }  // namespace lipmwalk::eval

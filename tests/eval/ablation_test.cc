@@ -36,6 +36,24 @@ GTEST_TEST(AblationTest, OverlappingIntervalsAreWithinNoise) {
   EXPECT_EQ(CompareToBaseline(push, M(3.5, 3.5, 3.5, 3)), NoiseVerdict::kHigher);
 }
 
+GTEST_TEST(AblationTest, APairedDifferenceIsWithinNoiseWhenItsIntervalContainsZero) {
+  // case - nominal on the same 3 seeds
+  EXPECT_EQ(PairedVerdict(PairedDifference({1.1, 1.3, 1.0}, {1.0, 1.0, 1.2})),
+            NoiseVerdict::kWithinNoise);  // {0.1, 0.3, -0.2}
+  EXPECT_EQ(PairedVerdict(PairedDifference({1.1, 1.3, 1.4}, {1.0, 1.0, 1.2})),
+            NoiseVerdict::kHigher);  // {0.1, 0.3, 0.2}: above 0
+  EXPECT_EQ(PairedVerdict(PairedDifference({0.9, 0.7, 1.0}, {1.0, 1.0, 1.2})),
+            NoiseVerdict::kLower);
+  EXPECT_EQ(PairedVerdict(PairedDifference({2.0}, {1.0})), NoiseVerdict::kOneSeed);
+  EXPECT_EQ(PairedVerdict(PairedDifference({}, {})), NoiseVerdict::kNotMeasured);
+  // pushes on a 0.125 N s grid: one grid step on every seed is not beyond noise, two are
+  const SampleStatistic step = PairedDifference({3.375, 3.375, 3.5}, {3.25, 3.25, 3.375});
+  EXPECT_EQ(PairedVerdict(step), NoiseVerdict::kHigher);
+  EXPECT_EQ(PairedVerdict(step, 0.125), NoiseVerdict::kWithinNoise);
+  EXPECT_EQ(PairedVerdict(PairedDifference({3.5, 3.5, 3.625}, {3.25, 3.25, 3.375}), 0.125),
+            NoiseVerdict::kHigher);
+}
+
 GTEST_TEST(AblationTest, TheTableMarksEachOverlayAgainstTheBaseline) {
   std::map<std::string, MetricOverSeeds> base, a, b;
   base["com_error_y_mm.in_place"] = M(1.60, 1.58, 2.09, 3);

@@ -153,5 +153,49 @@ GTEST_TEST(OdometryCoursesTest, OutputsNameTheirKeys) {
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
 }
 
+GTEST_TEST(OdometryCoursesTest, EveryFigureHasItsMedianAnd95PercentInterval) {
+  // 5 distinct values: the percentile bootstrap's interval is their range, its exact coverage
+  // P(1 <= B <= 4), B ~ Bin(5, 1/2) = 30/32
+  const OdometrySpread s = OdometrySpreadOf({3.0, 1.0, 5.0, 2.0, 4.0});
+  EXPECT_DOUBLE_EQ(s.ci95_lo, 1.0);
+  EXPECT_DOUBLE_EQ(s.ci95_hi, 5.0);
+  EXPECT_DOUBLE_EQ(s.coverage, 30.0 / 32.0);
+  // a fall stays in the sample as +inf: the median of {1, 2, inf} is 2, the interval reaches inf
+  const OdometrySpread f = OdometrySpreadOf({1.0, std::numeric_limits<double>::infinity(), 2.0});
+  EXPECT_EQ(f.falls, 1);
+  EXPECT_DOUBLE_EQ(f.median, 2.0);
+  EXPECT_DOUBLE_EQ(f.ci95_lo, 1.0);
+  EXPECT_TRUE(std::isinf(f.ci95_hi));
+  // the report and metrics.json: three straight runs of 1, 2 and 3 %
+  OdometryResult r;
+  r.robots = {"nominal"};
+  for (int seed = 1; seed <= 3; ++seed) {
+    OdometryRun run;
+    run.item = "straight";
+    run.robot = "nominal";
+    run.seed = static_cast<std::uint64_t>(seed);
+    run.completed = true;
+    run.position_error_pct = seed;
+    run.heading_error_deg = 0.5 * seed;
+    r.runs.push_back(run);
+  }
+  const std::string report = FormatOdometryReport(r, "lipmwalk-eval --odometry", "abc");
+  EXPECT_NE(report.find("95 % confidence"), std::string::npos);
+  EXPECT_NE(report.find("| straight: end position error <= 3 % of the distance | 2.00 % | 1.00 .. "
+                        "3.00 % (75.0 %) | 2.80 % |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| straight: end heading error <= 3 deg | 1.00 deg | 0.50 .. 1.50 deg "
+                        "(75.0 %) |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("ci95_lo, ci95_hi"), std::string::npos);
+  const std::string json = FormatOdometryJson(r, "lipmwalk-eval --odometry", "abc");
+  EXPECT_NE(json.find("\"median\": 2.000000, \"p90\": 2.800000, \"max\": 3.000000, \"ci95_lo\": "
+                      "1.000000, \"ci95_hi\": 3.000000, \"coverage\": 0.750000"),
+            std::string::npos)
+      << json;
+}
+
 }  // namespace
 }  // namespace lipmwalk::eval

@@ -113,8 +113,8 @@ EvalResult Synthetic() {
       p.search.Add(ImpulseTrial{0.0, 2, holds ? 0 : 2});
     }
   }
-  r.fixed_forward[0] = {true, 0.3, 2, 0, 0.33, 2.0};
-  r.fixed_forward[1] = {false, 0.3, 2, 1, 0.31, 2.2};
+  r.fixed_forward[0] = {true, 0.3, 2, 0, 0.33, 2.0, {}, {}};
+  r.fixed_forward[1] = {false, 0.3, 2, 1, 0.31, 2.2, {}, {}};
   r.courses.resize(2);
   r.courses[0] = {"straight", 5.0, 2, 0, {}, 4.0, 2.0, 5.0, {}, {}};
   r.courses[1] = {"L", 5.0, 2, 0, {}, 6.0, 4.0, 5.0, {}, {}};

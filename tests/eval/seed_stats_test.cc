@@ -133,6 +133,46 @@ GTEST_TEST(SeedStatsTest, WithThreeSeedsTheIntervalIsTheirRangeAndCoversThreeTim
   EXPECT_TRUE(std::isnan(none.median) && std::isnan(none.ci95_lo));
 }
 
+GTEST_TEST(SeedStatsTest, ASampleKeepsItsFallsAsValuesAndLeavesOutWhatWasNotMeasured) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const SampleStatistic a = MakeSampleStatistic({3.0, 1.0, 2.0});
+  EXPECT_EQ(a.n, 3);
+  EXPECT_EQ(a.falls, 0);
+  EXPECT_DOUBLE_EQ(a.median, 2.0);
+  EXPECT_DOUBLE_EQ(a.ci95_lo, 1.0);
+  EXPECT_DOUBLE_EQ(a.ci95_hi, 3.0);
+  EXPECT_DOUBLE_EQ(a.coverage, 0.75);
+  EXPECT_EQ(IntervalText(a, 2), "1.00 .. 3.00");
+  EXPECT_EQ(CoverageText(a), "75.0 %");
+  // NaN: not measured, left out; +inf: a fall, kept and counted
+  const SampleStatistic f = MakeSampleStatistic({1.0, kInf, kNaN, 2.0});
+  EXPECT_EQ(f.n, 3);
+  EXPECT_EQ(f.falls, 1);
+  EXPECT_DOUBLE_EQ(f.median, 2.0);
+  EXPECT_DOUBLE_EQ(f.ci95_lo, 1.0);
+  EXPECT_TRUE(std::isinf(f.ci95_hi));
+  EXPECT_EQ(IntervalText(f, 1), "1.0 .. inf");
+  // two falls of four: the median is the mean of the middle two, inf
+  EXPECT_TRUE(std::isinf(MakeSampleStatistic({1.0, kInf, kInf, 2.0}).median));
+  // ties: no coverage stated
+  EXPECT_EQ(CoverageText(MakeSampleStatistic({1.0, 1.0, 2.0})), "ties");
+  EXPECT_EQ(CoverageText(MakeSampleStatistic({})), "-");
+  // the paired difference: the seed pairs with both sides measured; both fell: left out
+  const SampleStatistic d =
+      PairedDifference({2.0, 3.0, kInf, kNaN, kInf, 9.0}, {1.0, 1.0, 1.0, 1.0, kInf});
+  EXPECT_EQ(d.n, 3);  // {1, 2, inf}; seed 6 has no partner
+  EXPECT_EQ(d.falls, 1);
+  EXPECT_DOUBLE_EQ(d.median, 2.0);
+  EXPECT_DOUBLE_EQ(d.ci95_lo, 1.0);
+  EXPECT_TRUE(std::isinf(d.ci95_hi));
+  // 2 seeds: the interval is their range; it encloses the median with probability 1/2
+  const SampleStatistic two = MakeSampleStatistic({0.4, 0.2});
+  EXPECT_DOUBLE_EQ(two.median, 0.30000000000000004);
+  EXPECT_DOUBLE_EQ(two.ci95_lo, 0.2);
+  EXPECT_DOUBLE_EQ(two.ci95_hi, 0.4);
+  EXPECT_DOUBLE_EQ(two.coverage, 0.5);
+}
+
 GTEST_TEST(SeedStatsTest, EveryMetricHasOneValuePerSeed) {
   const std::vector<SeedStatistic> all = SeedStatistics(ThreeSeeds());
   // the four ramps, three CoM errors, 4 x 3 pushes, two odometry errors

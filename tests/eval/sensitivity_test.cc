@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/report.h"
+
 namespace lipmwalk::eval {
 namespace {
 
@@ -100,23 +102,115 @@ GTEST_TEST(SensitivityTest, EachCaseRunsTheFixedRequestAndTheLateralPushOnly) {
   EXPECT_FALSE(o.selection.half_speed_pushes);
 }
 
-GTEST_TEST(SensitivityTest, TheTableShowsTheChangeAgainstTheNominalRow) {
+// Two rows over 3 seeds, values chosen by hand: the nominal robot and a case where seed 3 falls
+// at the closed-loop request.
+std::vector<SensitivityRow> TwoRows() {
   const std::vector<SensitivityCase> cases = SensitivityCases();
   std::vector<SensitivityRow> rows(2);
   rows[0].c = cases[0];
   rows[1].c = cases[1];
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> speed_closed[2] = {{0.35, 0.36, 0.34}, {0.33, 0.30, nan}};
+  const std::vector<double> com_closed[2] = {{2.0, 2.2, 1.8}, {2.1, 2.3, nan}};
+  const std::vector<double> speed_open[2] = {{0.36, 0.37, 0.35}, {0.36, 0.38, 0.34}};
+  const std::vector<double> com_open[2] = {{2.5, 2.5, 2.6}, {2.4, 2.6, 2.7}};
   for (int i = 0; i < 2; ++i) {
-    rows[i].result.options = SensitivityOptions(2);
-    rows[i].result.fixed_forward[0] = {true, 0.3, 2, 0, i == 0 ? 0.35 : 0.33, 2.0};
-    rows[i].result.fixed_forward[1] = {false, 0.3, 2, i, 0.36, 2.5};
+    rows[i].result.options = SensitivityOptions(3);
+    FixedRequestResult& c = rows[i].result.fixed_forward[0];
+    c.closed_loop = true;
+    c.request = 0.3;
+    c.seeds = 3;
+    c.falls = i;
+    c.speed_per_seed = speed_closed[i];
+    c.com_error_y_mm_per_seed = com_closed[i];
+    FixedRequestResult& o = rows[i].result.fixed_forward[1];
+    o.closed_loop = false;
+    o.request = 0.3;
+    o.seeds = 3;
+    o.speed_per_seed = speed_open[i];
+    o.com_error_y_mm_per_seed = com_open[i];
   }
+  return rows;
+}
+
+GTEST_TEST(SensitivityTest, EachCellIsTheMedianOverTheSeedsWithItsIntervalAndAFallIsAValue) {
+  const std::vector<std::vector<SensitivityCell>> cells = SensitivityCells(TwoRows());
+  ASSERT_EQ(cells.size(), 2u);
+  ASSERT_EQ(cells[0].size(), static_cast<std::size_t>(kNumSensitivityMetrics));
+  // nominal, speed closed: 3 distinct values -> median the middle, the interval their range,
+  // coverage P(1 <= B <= 2), B ~ Bin(3, 1/2) = 6/8
+  const SampleStatistic& n = cells[0][0].value;
+  EXPECT_EQ(n.n, 3);
+  EXPECT_DOUBLE_EQ(n.median, 0.35);
+  EXPECT_DOUBLE_EQ(n.ci95_lo, 0.34);
+  EXPECT_DOUBLE_EQ(n.ci95_hi, 0.36);
+  EXPECT_DOUBLE_EQ(n.coverage, 0.75);
+  EXPECT_EQ(cells[0][0].vs_nominal.n, 0);  // the nominal row has no difference
+  // the case: seed 3 fell -> 0 m/s, a value: {0.33, 0.30, 0}
+  const SensitivityCell& speed = cells[1][0];
+  EXPECT_DOUBLE_EQ(speed.per_seed[2], 0.0);
+  EXPECT_DOUBLE_EQ(speed.value.median, 0.30);
+  EXPECT_DOUBLE_EQ(speed.value.ci95_lo, 0.0);
+  EXPECT_DOUBLE_EQ(speed.value.ci95_hi, 0.33);
+  // paired differences {-0.02, -0.06, -0.34}: the interval lies below 0
+  EXPECT_NEAR(speed.vs_nominal.median, -0.06, 1e-12);
+  EXPECT_NEAR(speed.vs_nominal.ci95_lo, -0.34, 1e-12);
+  EXPECT_NEAR(speed.vs_nominal.ci95_hi, -0.02, 1e-12);
+  EXPECT_EQ(speed.verdict, NoiseVerdict::kLower);
+  // CoM closed: the fallen seed is +inf; differences {0.1, 0.1, +inf}: above 0
+  const SensitivityCell& com = cells[1][2];
+  EXPECT_TRUE(std::isinf(com.per_seed[2]));
+  EXPECT_EQ(com.value.falls, 1);
+  EXPECT_DOUBLE_EQ(com.value.median, 2.3);
+  EXPECT_TRUE(std::isinf(com.value.ci95_hi));
+  EXPECT_EQ(com.vs_nominal.falls, 1);
+  EXPECT_NEAR(com.vs_nominal.median, 0.1, 1e-12);
+  EXPECT_NEAR(com.vs_nominal.ci95_lo, 0.1, 1e-12);
+  EXPECT_EQ(com.verdict, NoiseVerdict::kHigher);
+  // speed open: differences {0, +0.01, -0.01}: the interval [-0.01, 0.01] contains 0
+  const SensitivityCell& open = cells[1][1];
+  EXPECT_NEAR(open.vs_nominal.median, 0.0, 1e-12);
+  EXPECT_NEAR(open.vs_nominal.ci95_lo, -0.01, 1e-12);
+  EXPECT_NEAR(open.vs_nominal.ci95_hi, 0.01, 1e-12);
+  EXPECT_EQ(open.verdict, NoiseVerdict::kWithinNoise);
+  // CoM open: differences {-0.1, +0.1, +0.1}: within noise
+  EXPECT_EQ(cells[1][3].verdict, NoiseVerdict::kWithinNoise);
+  // no push search: not measured
+  EXPECT_EQ(cells[1][4].value.n, 0);
+  EXPECT_EQ(cells[1][4].verdict, NoiseVerdict::kNotMeasured);
+}
+
+GTEST_TEST(SensitivityTest, TheTableGivesMediansIntervalsAndWhichDifferencesAreWithinNoise) {
+  const std::vector<SensitivityRow> rows = TwoRows();
   const std::string md = FormatSensitivityTable(rows);
   EXPECT_NE(md.find("*Simulated*"), std::string::npos);
-  EXPECT_NE(md.find("| *nominal* | - | 0.350 | 0.360 | 2.00 | 2.50 |"), std::string::npos) << md;
-  EXPECT_NE(
-      md.find("| `" + cases[1].field + "` | " + cases[1].value + " | 0.330 (-0.020) | **fell** |"),
-      std::string::npos)
+  EXPECT_NE(md.find("95 % confidence"), std::string::npos) << md;
+  EXPECT_NE(md.find("encloses the true median is 75.0 %"), std::string::npos) << md;
+  EXPECT_NE(md.find("| *nominal* | - | 0.350 [0.340 .. 0.360] | 0.360 [0.350 .. 0.370] | 2.00 "
+                    "[1.80 .. 2.20] | 2.50 [2.50 .. 2.60] |"),
+            std::string::npos)
       << md;
+  EXPECT_NE(md.find("| `" + rows[1].c.field + "` | " + rows[1].c.value +
+                    " | 0.300 [0.000 .. 0.330] (1 fell) |"),
+            std::string::npos)
+      << md;
+  // the differences: speed closed lower beyond noise, speed open within noise
+  EXPECT_NE(md.find("| `" + rows[1].c.field + "` | " + rows[1].c.value +
+                    " | -0.060 [-0.340 .. -0.020] **lower (beyond noise)** | 0.000 [-0.010 .. "
+                    "0.010] within noise | +0.10 [0.10 .. inf] **higher (beyond noise)** |"),
+            std::string::npos)
+      << md;
+  ReportContext ctx;
+  ctx.command = "lipmwalk-eval --sensitivity";
+  const std::string report = FormatSensitivityReport(rows, ctx);
+  EXPECT_NE(report.find("95 % confidence"), std::string::npos);
+  EXPECT_NE(report.find("`statistics.<key>`"), std::string::npos);
+  const std::string json = FormatSensitivityJson(rows, ctx);
+  for (const char* key :
+       {"\"statistics\"", "\"forward_speed_mps.closed_loop\"", "\"ci95_lo\"", "\"ci95_hi\"",
+        "\"coverage\"", "\"vs_nominal\"", "\"verdict\": \"lower (beyond noise)\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
 }
 
 }  // namespace
