@@ -633,6 +633,136 @@ void Summarise(BalanceResult* r) {
   r->targets = BalanceTargets(*r);
 }
 
+std::vector<BalanceStatistic> BalanceStatistics(const BalanceResult& r) {
+  std::vector<BalanceStatistic> out;
+  const int seeds = r.options.seeds;
+  const auto add = [&](std::string key, std::string what, std::string unit, std::string sample,
+                       std::string falls, const std::array<std::vector<double>, 2>& values) {
+    BalanceStatistic st;
+    st.key = std::move(key);
+    st.what = std::move(what);
+    st.unit = std::move(unit);
+    st.sample = std::move(sample);
+    st.falls = std::move(falls);
+    for (int l = 0; l < 2; ++l) st.loop[l] = MakeSampleStatistic(values[l]);
+    out.push_back(st);
+  };
+  const std::string kRobots = "robots", kRobotSeeds = "robots x seeds";
+  // pushes: one value per robot (its searches bisect on "no seed falls")
+  for (int g = 0; g < kNumGaits; ++g) {
+    for (int a = 0; a < kNumBalanceAxes; ++a) {
+      const std::string where = std::string(GaitName(g)) + "." + AxisKey(a);
+      std::array<std::vector<double>, 2> v;
+      std::array<std::vector<double>, 2> ratio;
+      for (const RobotBalance& b : r.per_robot) {
+        for (int l = 0; l < 2; ++l) v[l].push_back(b.push_mean_Ns[l][g][a]);
+        const double c = b.push_mean_Ns[0][g][a], o = b.push_mean_Ns[1][g][a];
+        ratio[0].push_back(std::isfinite(c) && std::isfinite(o) ? (o > 0.0 ? c / o : kInf) : kNaN);
+      }
+      add("push." + where,
+          std::string("largest push held, ") + AxisKey(a) + ", " +
+              (g == 0 ? "on the spot" : "at half speed"),
+          "N s", kRobots, "a search that held nothing: 0", v);
+      add("push_ratio." + where,
+          std::string("closed/open of the push held, ") + AxisKey(a) + ", " +
+              (g == 0 ? "on the spot" : "at half speed"),
+          "-", kRobots, "open loop held nothing: +inf", ratio);
+    }
+  }
+  // calibration and divergence: per robot, the per cent of its cases with a fall
+  const auto case_share = [&](const std::vector<CaseFalls>& cases, int pairs) {
+    std::array<std::vector<double>, 2> v;
+    for (const PopulationRobot& robot : r.robots) {
+      std::array<int, 2> n{}, fell{};
+      for (const CaseFalls& c : cases) {
+        if (c.robot != robot.name || c.name == kCalibrationReference) continue;
+        if (pairs >= 0 && (c.name.find(',') != std::string::npos) != (pairs == 1)) continue;
+        for (int l = 0; l < 2; ++l) {
+          if (c.runs[l] == 0) continue;
+          ++n[l];
+          fell[l] += c.falls[l] > 0;
+        }
+      }
+      for (int l = 0; l < 2; ++l) v[l].push_back(n[l] > 0 ? 100.0 * fell[l] / n[l] : kNaN);
+    }
+    return v;
+  };
+  add("calibration.single_joint", "encoder offset on one leg joint: cases with a fall", "%",
+      kRobots, "counted: the share of the robot's cases", case_share(r.calibration, 0));
+  add("calibration.joint_pairs", "encoder offsets on two leg joints: cases with a fall", "%",
+      kRobots, "counted: the share of the robot's cases", case_share(r.calibration, 1));
+  add("divergence", "no-divergence cases with a fall", "%", kRobots,
+      "counted: the share of the robot's cases", case_share(r.divergence, -1));
+  // tracking: robot x seed
+  const std::vector<TrackingRequest> requests = TrackingRequests();
+  for (std::size_t k = 0; k < requests.size(); ++k) {
+    std::array<std::vector<double>, 2> v;
+    for (const RobotBalance& b : r.per_robot) {
+      for (int l = 0; l < 2; ++l) {
+        if (k < b.tracking_ratio_per_seed[l].size()) {
+          for (double x : b.tracking_ratio_per_seed[l][k]) v[l].push_back(x);
+        }
+      }
+    }
+    add("tracking." + requests[k].key, "measured / requested speed, " + requests[k].key, "-",
+        kRobotSeeds, "a seed that fell: 0", v);
+  }
+  // maximum speeds: robot x seed
+  for (int d = 0; d < kNumDirections; ++d) {
+    const Direction dir = static_cast<Direction>(d);
+    const double scale = dir == Direction::kTurning ? kRadToDeg : 1.0;
+    std::array<std::vector<double>, 2> v;
+    for (const RobotBalance& b : r.per_robot) {
+      for (int l = 0; l < 2; ++l) {
+        if (b.ramps[l].size() <= static_cast<std::size_t>(d) || b.ramps[l][d].points().empty()) {
+          continue;  // not run
+        }
+        for (double x : RampPerSeed(b.ramps[l][d], seeds, scale)) {
+          v[l].push_back(std::isnan(x) ? 0.0 : x);
+        }
+      }
+    }
+    add(std::string("max_speed.") + DirectionName(dir),
+        std::string("maximum speed ") + DirectionName(dir) + " (a seed's highest point held)",
+        dir == Direction::kTurning ? "deg/s" : "m/s", kRobotSeeds, "no point held: 0", v);
+  }
+  {
+    std::array<std::vector<double>, 2> v;
+    for (const RobotBalance& b : r.per_robot) {
+      for (int l = 0; l < 2; ++l) v[l].push_back(b.turning_drop_dps[l]);
+    }
+    add("turning_drop", "turning ramp's largest drop below an earlier point (fraction)", "-",
+        kRobots, "nothing held: 1", v);
+  }
+  // CoM y-error: robot x seed
+  {
+    std::array<std::vector<double>, 2> spot, full;
+    for (const RobotBalance& b : r.per_robot) {
+      for (int l = 0; l < 2; ++l) {
+        for (double x : b.com_spot_mm_per_seed[l]) spot[l].push_back(x);
+        const int fwd = static_cast<int>(Direction::kForward);
+        if (b.ramps[l].size() <= static_cast<std::size_t>(fwd) ||
+            b.ramps[l][fwd].points().empty()) {
+          continue;
+        }
+        const SpeedRamp& f = b.ramps[l][fwd];
+        const int i = f.HighestHoldingRequestIndex();
+        for (int s = 0; s < seeds; ++s) {
+          const std::vector<double>& per =
+              i >= 0 ? f.points()[static_cast<std::size_t>(i)].com_error_per_seed
+                     : std::vector<double>{};
+          full[l].push_back(static_cast<std::size_t>(s) < per.size() ? per[s] : kInf);
+        }
+      }
+    }
+    add("com_error_y.on_the_spot", "CoM y-error on the spot", "mm", kRobotSeeds,
+        "a seed that fell: +inf", spot);
+    add("com_error_y.full_speed", "CoM y-error at the forward ramp's highest holding request", "mm",
+        kRobotSeeds, "no forward point held: +inf", full);
+  }
+  return out;
+}
+
 // --- runs ---
 
 RunSpec BalanceWalkRun(const std::string& name, const std::string& group, const Pose2& speed,
@@ -739,6 +869,7 @@ BalanceResult RunBalance(const std::vector<PopulationRobot>& robots, const Balan
       }
       if (o.tracking) {
         b.tracking_ratio[loop].assign(requests.size(), kNaN);
+        b.tracking_ratio_per_seed[loop].assign(requests.size(), {});
         for (std::size_t k = 0; k < requests.size(); ++k) {
           const TrackingRequest& q = requests[k];
           std::vector<RunSpec> runs;
@@ -750,18 +881,22 @@ BalanceResult RunBalance(const std::vector<PopulationRobot>& robots, const Balan
                 params_for(q.direction, q.request), robots[i].variation, seed));
           }
           double* out = &b.tracking_ratio[loop][k];
+          std::vector<double>* per_seed = &b.tracking_ratio_per_seed[loop][k];
           experiments.push_back(std::make_unique<OneRound>(
-              runs, [out, q](const std::vector<const RunOutcome*>& outcomes) {
+              runs, [out, per_seed, q](const std::vector<const RunOutcome*>& outcomes) {
                 std::vector<double> v;
+                bool fell = false;
                 for (const RunOutcome* x : outcomes) {
-                  if (x->result.fell) {
-                    *out = 0.0;  // a fall tracks nothing
-                    return;
-                  }
-                  v.push_back(AlongDirection(q.direction, x->result.window.gt_mean_velocity) /
-                              q.request);
+                  fell = fell || x->result.fell;
+                  // a seed that fell tracks nothing: 0 (BalanceStatistics)
+                  per_seed->push_back(
+                      x->result.fell
+                          ? 0.0
+                          : AlongDirection(q.direction, x->result.window.gt_mean_velocity) /
+                                q.request);
+                  v.push_back(per_seed->back());
                 }
-                *out = Mean(v);
+                *out = fell ? 0.0 : Mean(v);  // a fall tracks nothing
               }));
         }
       }
@@ -774,17 +909,18 @@ BalanceResult RunBalance(const std::vector<PopulationRobot>& robots, const Balan
                                         params_yaml, robots[i].variation, seed));
         }
         double* out = &b.com_spot_mm[loop];
-        experiments.push_back(
-            std::make_unique<OneRound>(runs, [out](const std::vector<const RunOutcome*>& outs) {
+        std::vector<double>* per_seed = &b.com_spot_mm_per_seed[loop];
+        experiments.push_back(std::make_unique<OneRound>(
+            runs, [out, per_seed](const std::vector<const RunOutcome*>& outs) {
               std::vector<double> v;
+              bool fell = false;
               for (const RunOutcome* x : outs) {
-                if (x->result.fell) {
-                  *out = kInf;  // a fall is the worst error
-                  return;
-                }
-                v.push_back(x->result.window.com_error_y_mm_mean);
+                fell = fell || x->result.fell;
+                // a seed that fell: the worst error, +inf (BalanceStatistics)
+                per_seed->push_back(x->result.fell ? kInf : x->result.window.com_error_y_mm_mean);
+                v.push_back(per_seed->back());
               }
-              *out = Mean(v);
+              *out = fell ? kInf : Mean(v);  // a fall is the worst error
             }));
       }
     }
@@ -929,6 +1065,24 @@ std::string SpreadJson(const Spread& s) {
          ", \"n\": " + std::to_string(s.n) + "}";
 }
 
+int DigitsOf(const std::string& unit) {
+  return unit == "N s" || unit == "mm" ? 2 : unit == "deg/s" ? 1 : unit == "%" ? 0 : 3;
+}
+
+std::string StatJson(const SampleStatistic& s) {
+  return "{\"n\": " + std::to_string(s.n) + ", \"falls\": " + std::to_string(s.falls) +
+         ", \"median\": " + Num(s.median) + ", \"ci95_lo\": " + Num(s.ci95_lo) +
+         ", \"ci95_hi\": " + Num(s.ci95_hi) + ", \"coverage\": " + Num(s.coverage) + "}";
+}
+
+// "median | lo .. hi (coverage)" of a statistic, two table cells; "- | -" for none.
+std::string StatCells(const SampleStatistic& s, int digits) {
+  if (s.n == 0) return "- | -";
+  const std::string median =
+      std::isinf(s.median) ? std::string(s.median > 0 ? "inf" : "-inf") : Fixed(s.median, digits);
+  return median + " | " + IntervalText(s, digits) + " (" + CoverageText(s) + ")";
+}
+
 // "median / p10 / min" of a spread, text.
 std::string SpreadText(const Spread& s, int digits) {
   return Fixed(s.median, digits) + " / " + Fixed(s.p10, digits) + " / " + Fixed(s.min, digits);
@@ -969,6 +1123,17 @@ std::string FormatBalanceJson(const BalanceResult& r, const std::string& command
          ", \"measured\": " + (t.measured ? "true" : "false") +
          ", \"reached\": " + (t.reached ? "true" : "false") + "}" +
          (i + 1 < r.targets.size() ? ",\n" : "\n");
+  }
+  j += "    ],\n";
+  // every metric over the population (x seeds): median and 95 % confidence
+  const std::vector<BalanceStatistic> stats = BalanceStatistics(r);
+  j += "    \"statistics\": [\n";
+  for (std::size_t i = 0; i < stats.size(); ++i) {
+    const BalanceStatistic& st = stats[i];
+    j += "      {\"key\": " + Quote(st.key) + ", \"what\": " + Quote(st.what) +
+         ", \"unit\": " + Quote(st.unit) + ", \"sample\": " + Quote(st.sample) +
+         ", \"falls_as\": " + Quote(st.falls) + ", \"closed\": " + StatJson(st.loop[0]) +
+         ", \"open\": " + StatJson(st.loop[1]) + "}" + (i + 1 < stats.size() ? ",\n" : "\n");
   }
   j += "    ],\n";
   // pushes per gait and axis
@@ -1107,6 +1272,29 @@ std::string FormatBalanceReport(const BalanceResult& r, const std::string& comma
                       : "no") +
          " |\n";
   }
+  {
+    const std::vector<BalanceStatistic> stats = BalanceStatistics(r);
+    m += "\n## Over the population and seeds: median and 95 % confidence\n\n"
+         "Every metric as a sample over the robots, and over robots x seeds where the "
+         "measurement has one value per seed (tracking, maximum speeds, CoM y-error; the push "
+         "searches bisect on \"no seed falls\" and so give one value per robot): its median "
+         "and the 95 % percentile-bootstrap confidence interval of the median (2000 resamples, "
+         "src/eval/seed_stats.h, the same statistic as the population table's), with the "
+         "interval's exact probability of enclosing the true median in brackets (\"ties\" "
+         "where values tie and it is not stated). A fall is a value, as the column says (+inf "
+         "for an error: a median or bound that reaches it is inf). The seeds of one robot share "
+         "its variation, so an interval over robots x seeds is narrower than one over robots "
+         "alone would be. With one robot or one value the interval is that value.\n\n"
+         "| metric [unit] | sample | a fall counts as | n closed (falls) | closed: median | "
+         "closed: 95 % confidence (coverage) | open: median | open: 95 % confidence (coverage) "
+         "|\n|---|---|---|---|---|---|---|---|\n";
+    for (const BalanceStatistic& st : stats) {
+      const int digits = DigitsOf(st.unit);
+      m += "| " + st.what + " [" + st.unit + "] | " + st.sample + " | " + st.falls + " | " +
+           std::to_string(st.loop[0].n) + " (" + std::to_string(st.loop[0].falls) + ") | " +
+           StatCells(st.loop[0], digits) + " | " + StatCells(st.loop[1], digits) + " |\n";
+    }
+  }
   m += "\n## Pushes (N s): median / p10 / min over the robots\n\n";
   m += "| gait | axis | closed | open | closed/open |\n|---|---|---|---|---|\n";
   for (int g = 0; g < kNumGaits; ++g) {
@@ -1181,6 +1369,14 @@ std::string FormatBalanceReport(const BalanceResult& r, const std::string& comma
   m += "\n## Keys of metrics.json\n\n"
        "`balance.targets[]`: key, what, target, unit, open, closed, ratio (push rows: the "
        "median of closed/open; divergence: the diverging cases), note, measured, reached. "
+       "`balance.statistics[]`: the section \"Over the population and seeds\", one per "
+       "metric: key (push.<gait>.<axis>, push_ratio.<gait>.<axis>, calibration.single_joint, "
+       "calibration.joint_pairs, divergence, tracking.<request>, max_speed.<direction>, "
+       "turning_drop, com_error_y.on_the_spot, com_error_y.full_speed), what, unit, sample "
+       "(\"robots\" or \"robots x seeds\"), falls_as (how a fall enters the sample), closed and "
+       "open as {n, falls (values that are +inf), median, ci95_lo, ci95_hi (the median's 95 % "
+       "percentile-bootstrap interval), coverage (its exact probability of enclosing the true "
+       "median; null where values tie)} (push_ratio: in closed, open has n = 0). "
        "`balance.pushes.<on_the_spot|half_speed>.<lateral|forward|backward>`: closed, open, "
        "ratio as {median, p10, min, p90, max, n} over the robots, per_robot {closed, open} [N s]. "
        "`balance.push_searches[]`: one per search (robot, loop, gait, dir, support, phase, "

@@ -42,6 +42,7 @@
 #include "eval/population.h"
 #include "eval/run_pool.h"
 #include "eval/scenarios.h"
+#include "eval/seed_stats.h"
 #include "eval/speed_ramp.h"
 #include "lipmwalk/joints.h"
 #include "sim/robot_variation.h"
@@ -209,6 +210,11 @@ struct RobotBalance {
   std::array<double, 2> com_full_mm;       ///< at the forward ramp's highest holding request
   std::array<double, 2> turning_drop_dps;  ///< TurningDrop of the turning ramp
   std::array<bool, 2> turning_monotonic{};
+  /// Per seed (seed 1 first) of tracking_ratio [loop][request][seed] (a seed that fell: 0) and
+  /// of com_spot_mm [loop][seed] (a seed that fell: +inf): the statistics over the population x
+  /// seeds (BalanceStatistics).
+  std::array<std::vector<std::vector<double>>, 2> tracking_ratio_per_seed;
+  std::array<std::vector<double>, 2> com_spot_mm_per_seed;
   RobotBalance();
 };
 
@@ -285,6 +291,26 @@ void Summarise(BalanceResult* result);
 
 /// The target table of issue 12 from a summarised result (Summarise calls it).
 std::vector<BalanceTarget> BalanceTargets(const BalanceResult& result);
+
+/// One metric of the balance report over the population (and the seeds where the measurement
+/// has one value per seed), per loop (0 closed, 1 open; n = 0 where a loop has none): its median
+/// and 95 % bootstrap interval (MakeSampleStatistic, seed_stats.h).
+struct BalanceStatistic {
+  std::string key;   ///< metrics.json "balance.statistics[].key" (the target keys' names)
+  std::string what;  ///< in words
+  std::string unit;
+  std::string sample;  ///< "robots x seeds" or "robots" (a search over every seed at once)
+  std::string falls;   ///< how a fall enters the sample, in words
+  std::array<SampleStatistic, 2> loop;
+};
+/// Every metric: the pushes per gait and axis (per robot, the mean over phases and legs, 0 where
+/// nothing held) and their closed/open ratio (per robot, +inf where the open loop held nothing;
+/// in loop 0); calibration and divergence (per robot the per cent of its cases with a fall);
+/// tracking (per robot x seed, a seed that fell tracks 0); maximum speeds (per robot x seed: the
+/// highest speed the seed measured on a point it did not fall on, 0 if none); the turning drop
+/// (per robot, 1 where nothing held); the CoM y-error on the spot and at full speed (per robot x
+/// seed, a fall or no holding forward point +inf).
+std::vector<BalanceStatistic> BalanceStatistics(const BalanceResult& result);
 
 // --- the runs ---
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/body/nao_data.h"
+#include "eval/bootstrap.h"
 
 namespace lipmwalk::eval {
 namespace {
@@ -330,6 +331,129 @@ TEST(BalanceTargets, SpeedsTrackingTurningAndComFromThePerRobotValues) {
   EXPECT_DOUBLE_EQ(Row(t, "com_error_y.full_speed").closed, 3.0);
   EXPECT_DOUBLE_EQ(Row(t, "com_error_y.full_speed").open, 4.0);
   EXPECT_TRUE(Row(t, "com_error_y.full_speed").reached);
+}
+
+const BalanceStatistic& Stat(const std::vector<BalanceStatistic>& all, const std::string& key) {
+  for (const BalanceStatistic& s : all) {
+    if (s.key == key) return s;
+  }
+  static BalanceStatistic none;
+  ADD_FAILURE() << "no statistic " << key;
+  return none;
+}
+
+// A ramp point of two seeds (NaN: the seed fell there).
+RampPoint TwoSeeds(double s1, double s2, double com1, double com2) {
+  RampPoint p;
+  p.seeds = 2;
+  p.falls = std::isnan(s1) + std::isnan(s2);
+  p.measured_per_seed = {s1, s2};
+  p.com_error_per_seed = {com1, com2};
+  p.measured_mean = p.falls == 0 ? 0.5 * (s1 + s2) : kNaN;
+  return p;
+}
+
+TEST(BalanceStatistics, EveryMetricsMedianAndIntervalOverRobotsOrRobotsTimesSeeds) {
+  BalanceResult r;
+  r.options.seeds = 2;
+  for (const char* name : {"nominal", "a", "b"}) {
+    PopulationRobot robot;
+    robot.name = name;
+    r.robots.push_back(robot);
+  }
+  r.per_robot.resize(3);
+  const double closed[3] = {3.5, 2.0, 4.0}, open[3] = {2.5, 2.0, 2.0};
+  for (int i = 0; i < 3; ++i) {
+    RobotBalance& b = r.per_robot[i];
+    b.push_mean_Ns[0][0][0] = closed[i];
+    b.push_mean_Ns[1][0][0] = open[i];
+    // tracking forward_0.10, closed, per seed; the nominal robot's seed 2 fell (0)
+    b.tracking_ratio_per_seed[0] = {{}};
+    b.com_spot_mm_per_seed[0] = {2.0 + 0.1 * i, i == 1 ? kInf : 1.9 - 0.1 * i};
+  }
+  r.per_robot[0].tracking_ratio_per_seed[0][0] = {1.0, 0.0};
+  r.per_robot[1].tracking_ratio_per_seed[0][0] = {0.98, 1.02};
+  r.per_robot[2].tracking_ratio_per_seed[0][0] = {1.01, 1.04};
+  // the nominal robot's forward ramp, closed: 0.1 holds (0.12 / 0.13), 0.2 fails on seed 2
+  for (int d = 0; d < kNumDirections; ++d) r.per_robot[0].ramps[0].emplace_back(0.1, 1.0, 2);
+  r.per_robot[0].ramps[0][0].Add(TwoSeeds(0.12, 0.13, 2.4, 2.6));
+  r.per_robot[0].ramps[0][0].Add(TwoSeeds(0.24, kNaN, 2.9, kNaN));
+  r.calibration = {{"nominal", kCalibrationReference, 0.3, {2, 2}, {0, 1}},
+                   {"nominal", "LHipRoll+2.0deg", 0.3, {1, 1}, {0, 1}},
+                   {"nominal", "LHipRoll-2.0deg", 0.3, {1, 1}, {1, 1}},
+                   {"a", "LHipRoll+2.0deg", 0.3, {1, 1}, {0, 0}},
+                   {"a", "LHipRoll-2.0deg", 0.3, {1, 1}, {0, 0}}};
+  const std::vector<BalanceStatistic> st = BalanceStatistics(r);
+
+  // pushes: one value per robot; closed {3.5, 2, 4}: the median 3.5, the range, 75 %
+  const BalanceStatistic& push = Stat(st, "push.on_the_spot.lateral");
+  EXPECT_EQ(push.sample, "robots");
+  EXPECT_EQ(push.loop[0].n, 3);
+  EXPECT_DOUBLE_EQ(push.loop[0].median, 3.5);
+  EXPECT_DOUBLE_EQ(push.loop[0].ci95_lo, 2.0);
+  EXPECT_DOUBLE_EQ(push.loop[0].ci95_hi, 4.0);
+  EXPECT_DOUBLE_EQ(push.loop[0].coverage, 0.75);
+  EXPECT_DOUBLE_EQ(push.loop[1].median, 2.0);  // {2.5, 2, 2}: ties, no coverage
+  EXPECT_TRUE(std::isnan(push.loop[1].coverage));
+  // the ratio per robot {1.4, 1.0, 2.0}
+  const BalanceStatistic& ratio = Stat(st, "push_ratio.on_the_spot.lateral");
+  EXPECT_DOUBLE_EQ(ratio.loop[0].median, 1.4);
+  EXPECT_DOUBLE_EQ(ratio.loop[0].ci95_lo, 1.0);
+  EXPECT_DOUBLE_EQ(ratio.loop[0].ci95_hi, 2.0);
+  EXPECT_EQ(ratio.loop[1].n, 0);
+  EXPECT_EQ(Stat(st, "push.half_speed.lateral").loop[0].n, 0);  // not run
+  // tracking: robot x seed, 6 values, the fall as 0: median (1.0 + 1.01) / 2
+  const BalanceStatistic& tr = Stat(st, "tracking.forward_0.10");
+  EXPECT_EQ(tr.sample, "robots x seeds");
+  EXPECT_EQ(tr.loop[0].n, 6);
+  EXPECT_DOUBLE_EQ(tr.loop[0].median, 1.005);
+  const ConfidenceInterval ci = BootstrapMedianCi95({1.0, 0.0, 0.98, 1.02, 1.01, 1.04});
+  EXPECT_DOUBLE_EQ(tr.loop[0].ci95_lo, ci.lo);
+  EXPECT_DOUBLE_EQ(tr.loop[0].ci95_hi, ci.hi);
+  EXPECT_DOUBLE_EQ(tr.loop[0].coverage, 50.0 / 64.0);  // x(2) .. x(5) of 6: P(2 <= B <= 4)
+  // CoM on the spot: {2.0, 1.9, 2.1, inf, 2.2, 1.7}: the fall kept as +inf
+  const BalanceStatistic& com = Stat(st, "com_error_y.on_the_spot");
+  EXPECT_EQ(com.loop[0].n, 6);
+  EXPECT_EQ(com.loop[0].falls, 1);
+  EXPECT_DOUBLE_EQ(com.loop[0].median, 2.05);
+  // maximum speed forward: seed 1 reached 0.24 (it did not fall there), seed 2 0.13
+  const BalanceStatistic& fwd = Stat(st, "max_speed.forward");
+  EXPECT_EQ(fwd.loop[0].n, 2);
+  EXPECT_DOUBLE_EQ(fwd.loop[0].median, 0.185);
+  EXPECT_DOUBLE_EQ(fwd.loop[0].ci95_lo, 0.13);
+  EXPECT_DOUBLE_EQ(fwd.loop[0].ci95_hi, 0.24);
+  // full speed: the highest holding point's (0.1) CoM error per seed
+  const BalanceStatistic& full = Stat(st, "com_error_y.full_speed");
+  EXPECT_EQ(full.loop[0].n, 2);
+  EXPECT_DOUBLE_EQ(full.loop[0].median, 2.5);
+  // calibration: per robot the per cent of its single-joint cases with a fall (closed: nominal
+  // 1 of 2, a 0 of 2; b has no case); the reference is not a case
+  const BalanceStatistic& cal = Stat(st, "calibration.single_joint");
+  EXPECT_EQ(cal.loop[0].n, 2);
+  EXPECT_DOUBLE_EQ(cal.loop[0].median, 25.0);
+  EXPECT_DOUBLE_EQ(cal.loop[0].ci95_lo, 0.0);
+  EXPECT_DOUBLE_EQ(cal.loop[0].ci95_hi, 50.0);
+  EXPECT_DOUBLE_EQ(cal.loop[1].median, 50.0);  // open: 100 % and 0 %
+
+  // the report and metrics.json carry them (not Summarise: it would recompute the pushes from
+  // the searches, of which this result has none)
+  r.targets = BalanceTargets(r);
+  const std::string md = FormatBalanceReport(r, "lipmwalk-eval --balance", "abc");
+  EXPECT_NE(md.find("## Over the population and seeds: median and 95 % confidence"),
+            std::string::npos);
+  EXPECT_NE(md.find("| largest push held, lateral, on the spot [N s] | robots | a search that "
+                    "held nothing: 0 | 3 (0) | 3.50 | 2.00 .. 4.00 (75.0 %) | 2.00 | 2.00 .. "
+                    "2.50 (ties) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("`balance.statistics[]`"), std::string::npos);
+  const std::string json = FormatBalanceJson(r, "lipmwalk-eval --balance", "abc");
+  EXPECT_NE(json.find("\"statistics\": ["), std::string::npos);
+  EXPECT_NE(json.find("{\"key\": \"push.on_the_spot.lateral\""), std::string::npos);
+  EXPECT_NE(json.find("\"closed\": {\"n\": 3, \"falls\": 0, \"median\": 3.5, \"ci95_lo\": 2, "
+                      "\"ci95_hi\": 4, \"coverage\": 0.75}"),
+            std::string::npos)
+      << json.substr(0, 3000);
 }
 
 TEST(FormatFig10Svg, TwoPolylinesOverTheSeriesAndThePushBand) {
