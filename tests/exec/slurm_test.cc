@@ -76,7 +76,7 @@ GTEST_TEST(SlurmTest, AJobArrayOnAOneNodeSlurmGivesTheThreadPoolsOutcomes) {
   EXPECT_EQ(sbatch_logs, 1);
   EXPECT_EQ(task_logs, 2);
 
-  // an array that outlives the wait: sbatch is killed, the array cancelled, nothing keeps running
+  // an array that outlives the wait: the array is cancelled (scancel), nothing keeps running
   eval::RunSpec slow = Walk("slow", 0.1, 9);
   slow.yaml.replace(slow.yaml.find("duration_s: 2"), 13, "duration_s: 600");
   o.wait_timeout_s = 6.0;
