@@ -1285,7 +1285,7 @@ std::string FormatBalanceReport(const BalanceResult& r, const std::string& comma
          "for an error: a median or bound that reaches it is inf). The seeds of one robot share "
          "its variation, so an interval over robots x seeds is narrower than one over robots "
          "alone would be. With one robot or one value the interval is that value.\n\n"
-         "| metric [unit] | sample | a fall counts as | n closed (falls) | closed: median | "
+         "| metric [unit] | sample | a fall counts as | n closed (of them +inf) | closed: median | "
          "closed: 95 % confidence (coverage) | open: median | open: 95 % confidence (coverage) "
          "|\n|---|---|---|---|---|---|---|---|\n";
     for (const BalanceStatistic& st : stats) {
