@@ -112,6 +112,7 @@ std::string IntervalText(const SampleStatistic& s, int digits) {
 
 std::string CoverageText(const SampleStatistic& s) {
   if (s.n == 0) return "-";
+  if (s.n == 1) return "one value";  // [v, v] encloses a continuous median with probability 0
   if (std::isnan(s.coverage)) return "ties";
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.1f %%", 100.0 * s.coverage);

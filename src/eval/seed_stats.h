@@ -92,7 +92,8 @@ SampleStatistic PairedDifference(const std::vector<double>& x, const std::vector
 
 /// "lo .. hi" of the interval with `digits` decimals ("n/a" for none; "inf" for a fall).
 std::string IntervalText(const SampleStatistic& s, int digits);
-/// The coverage in per cent ("75 %"), "ties" where it is not stated, "-" for no values.
+/// The coverage in per cent ("75.0 %"), "ties" where it is not stated, "one value" for one (its
+/// interval [v, v] has coverage 0), "-" for no values.
 std::string CoverageText(const SampleStatistic& s);
 
 /// Per seed: the largest impulse of a push search's trials that the seed held (the file

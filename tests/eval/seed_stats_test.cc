@@ -157,6 +157,11 @@ GTEST_TEST(SeedStatsTest, ASampleKeepsItsFallsAsValuesAndLeavesOutWhatWasNotMeas
   // ties: no coverage stated
   EXPECT_EQ(CoverageText(MakeSampleStatistic({1.0, 1.0, 2.0})), "ties");
   EXPECT_EQ(CoverageText(MakeSampleStatistic({})), "-");
+  const SampleStatistic one = MakeSampleStatistic({4.0});
+  EXPECT_DOUBLE_EQ(one.ci95_lo, 4.0);
+  EXPECT_DOUBLE_EQ(one.ci95_hi, 4.0);
+  EXPECT_DOUBLE_EQ(one.coverage, 0.0);
+  EXPECT_EQ(CoverageText(one), "one value");
   // the paired difference: the seed pairs with both sides measured; both fell: left out
   const SampleStatistic d =
       PairedDifference({2.0, 3.0, kInf, kNaN, kInf, 9.0}, {1.0, 1.0, 1.0, 1.0, kInf});
