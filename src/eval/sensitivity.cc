@@ -270,7 +270,10 @@ std::string FormatSensitivityTable(const std::vector<SensitivityRow>& rows) {
         "pair where both fell is left out, one where one fell is +-inf). *within noise*: the "
         "interval contains 0 (for the pushes: reaches within the search's resolution of 0); "
         "*higher* / *lower*: the whole interval lies above / below; *one seed*: a single pair, "
-        "no interval.\n\n";
+        "no interval. Beyond noise says that the difference is larger than the seed-to-seed "
+        "noise, not that it matters: in the open loop the engine does not read the noisy "
+        "sensors, every seed walks the same, and a difference smaller than the digits shown "
+        "(0.000) is beyond noise too.\n\n";
   md << "| field | value";
   for (const SensitivityMetric& m : metrics) md << " | " << m.label;
   md << " |\n|---|---";
