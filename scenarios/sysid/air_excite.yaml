@@ -6,6 +6,7 @@
 robot: nao_v6
 controller: excite
 fixed_base: true
+physics_dt_s: 0.002     # the fit's replay step (src/sysid/sysid.h kReplayPhysicsStep_s)
 duration_s: 16
 seed: 1
 noise: default

@@ -6,6 +6,7 @@
 #   lipmwalk-sim scenarios/sysid/floor_excite.yaml --out /tmp/floor --record /tmp/floor.csv
 robot: nao_v6
 controller: floor_excite
+physics_dt_s: 0.002     # the fit's replay step (src/sysid/sysid.h kReplayPhysicsStep_s)
 duration_s: 68.5
 seed: 4
 noise: default

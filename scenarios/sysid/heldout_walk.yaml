@@ -2,6 +2,7 @@
 # compare how well the default and the fitted simulator predict the joint angles (doc/sysid.md).
 robot: nao_v6
 controller: walk
+physics_dt_s: 0.002     # the fit's replay step (src/sysid/sysid.h kReplayPhysicsStep_s)
 duration_s: 8
 seed: 3
 noise: default

@@ -3,6 +3,7 @@
 # offsets that a robot held in the air does not (doc/sysid.md).
 robot: nao_v6
 controller: walk
+physics_dt_s: 0.002     # the fit's replay step (src/sysid/sysid.h kReplayPhysicsStep_s)
 duration_s: 8
 seed: 2
 noise: default

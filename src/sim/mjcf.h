@@ -25,7 +25,10 @@ namespace lipmwalk::sim {
 
 /// Simulation choices that are not body data. Defaults are the documented values.
 struct ModelOptions {
-  /// Physics time step [s]. 2 ms: 6 steps per 12 ms cycle, 5 per 10 ms cycle.
+  /// Physics time step [s]. 2 ms: 6 steps per 12 ms cycle, 5 per 10 ms cycle; the step of
+  /// models/nao_*.xml and of SimOptions built in code (the servo tests, the LoLA emulator, the
+  /// system identification's replay, which resolves latency in whole steps). A scenario's run
+  /// takes its robot's coarser converged default instead (DefaultPhysicsStep, sim/scenario.h).
   double timestep = 0.002;
   /// Coulomb friction of every robot geom against the floor [-]. 0.7: the soleFriction of an SPL
   /// code base listed in data/nao/nao_model.md section 6 (S18); rubber soles on the artificial turf

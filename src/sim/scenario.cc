@@ -143,15 +143,26 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
   s.version = s.robot == "nao_v5" ? body::RobotVersion::kV5 : body::RobotVersion::kV6;
   if (root["controller"])
     s.controller = r.OneOf(root["controller"], "controller", ControllerNames());
-  if (root["physics_dt_s"])
-    s.physics_dt_s = r.Number(root["physics_dt_s"], "physics_dt_s", 0.0005, 0.005);
   s.cycle_s = body::NaoData(s.version).cycle_time;
-  if (root["cycle_s"]) {
-    s.cycle_s = r.Number(root["cycle_s"], "cycle_s", 0.002, 0.05);
+  if (root["cycle_s"]) s.cycle_s = r.Number(root["cycle_s"], "cycle_s", 0.002, 0.05);
+  // the file's step; else the robot's converged default for this cycle (always a divisor of
+  // it), set below once robot_variation is read
+  if (root["physics_dt_s"]) {
+    s.physics_dt_s = r.Number(root["physics_dt_s"], "physics_dt_s", 0.0005, 0.005);
     const double ratio = s.cycle_s / s.physics_dt_s;
     if (std::abs(ratio - std::round(ratio)) > 1e-6) {
-      r.Fail(root["cycle_s"], "cycle_s", "must be a whole multiple of physics_dt_s");
+      std::ostringstream why;
+      // the key to change: cycle_s where the file sets it, else the step against the robot's cycle
+      if (root["cycle_s"]) {
+        why << "must be a whole multiple of physics_dt_s (" << s.physics_dt_s << " s)";
+        r.Fail(root["cycle_s"], "cycle_s", why.str());
+      }
+      why << s.robot << "'s cycle of " << s.cycle_s
+          << " s must be a whole multiple of it (set a step that divides it, or cycle_s)";
+      r.Fail(root["physics_dt_s"], "physics_dt_s", why.str());
     }
+  }
+  if (root["cycle_s"]) {
     // the engine's controller runs the engine at cycle_s (MakeEngineParams): a cycle its
     // parameters reject would fail only when the run starts, inside the engine's constructor
     if (s.controller == "walk") {
@@ -210,13 +221,6 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
       s.commands.push_back(c);
     }
   }
-  if (const YAML::Node pushes = root["pushes"]) {
-    if (!pushes.IsSequence()) r.Fail(pushes, "pushes", "expected a list of pushes");
-    for (std::size_t i = 0; i < pushes.size(); ++i) {
-      s.pushes.push_back(ReadPush(r, pushes[i], "pushes[" + std::to_string(i) + "]", s.duration_s,
-                                  s.physics_dt_s));
-    }
-  }
   if (const YAML::Node v = root["robot_variation"]) {
     try {
       s.variation = ReadRobotVariation(v, name, DefaultProfileDir(), "robot_variation");
@@ -224,10 +228,36 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
       throw ScenarioError(e.what());  // the same file:line:column: key: what
     }
   }
+  if (!root["physics_dt_s"]) s.physics_dt_s = DefaultPhysicsStep(s.version, s.variation, s.cycle_s);
+  if (const YAML::Node pushes = root["pushes"]) {
+    if (!pushes.IsSequence()) r.Fail(pushes, "pushes", "expected a list of pushes");
+    for (std::size_t i = 0; i < pushes.size(); ++i) {
+      s.pushes.push_back(ReadPush(r, pushes[i], "pushes[" + std::to_string(i) + "]", s.duration_s,
+                                  s.physics_dt_s));
+    }
+  }
   return s;
 }
 
 }  // namespace
+
+double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation) {
+  // measured, doc/simulator.md "The default physics step": closed loop, seeds 1-3, the nominal
+  // robot, worn and weak_knees; forward, sideways and turning against a quarter of the step
+  if (version == body::RobotVersion::kV5) return 0.002;
+  const bool play = std::any_of(variation.backlash_rad.begin(), variation.backlash_rad.end(),
+                                [](double b) { return b > 0.0; });
+  return play ? 0.002 : 0.004;
+}
+
+double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation,
+                          double cycle_s) {
+  const double h = DefaultPhysicsStep(version, variation);
+  if (!(cycle_s > 0.0)) return h;
+  // the tolerance keeps a cycle that is a whole multiple up to rounding at the robot's step
+  const double n = std::max(1.0, std::ceil(cycle_s / h - 1e-6));
+  return cycle_s / n;
+}
 
 Scenario ParseScenario(const std::string& text, const std::string& name) {
   // one document of at most 1 MiB, no key twice at any depth (config/yaml_reader.h)

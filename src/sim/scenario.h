@@ -3,7 +3,8 @@
 //   robot: nao_v6           # nao_v6 | nao_v5
 //   controller: stand       # which Controller drives the robot (controller_factory.h)
 //   cycle_s: 0.012          # engine cycle [s]; default: the robot's (V6 0.012, V5 0.010)
-//   physics_dt_s: 0.002     # physics step [s]; cycle_s must be a whole multiple of it
+//   physics_dt_s: 0.004     # physics step [s]; cycle_s must be a whole multiple of it; default:
+//                           # DefaultPhysicsStep (V6 0.004, or 0.002 with backlash; V5 0.002)
 //   duration_s: 20          # simulated time [s] (required)
 //   seed: 1                 # seeds sensor noise and biases
 //   noise: default          # default | none | {base: default|none, <SensorNoise field>: value}
@@ -65,9 +66,11 @@ struct Scenario {
   std::string robot = "nao_v6";
   body::RobotVersion version = body::RobotVersion::kV6;
   std::string controller = "walk";
-  double cycle_s = 0.012;       ///< [s]
-  double physics_dt_s = 0.002;  ///< [s]
-  double duration_s = 0.0;      ///< [s]
+  double cycle_s = 0.012;  ///< [s]
+  /// [s]: the file's, else DefaultPhysicsStep(version, variation, cycle_s) of the file's robot
+  /// (a program that replaces `variation` after parsing keeps this step; set it too)
+  double physics_dt_s = 0.004;
+  double duration_s = 0.0;  ///< [s]
   std::uint64_t seed = 1;
   std::string noise_name = "default";  ///< default | none | custom
   SensorNoise noise;
@@ -80,6 +83,21 @@ struct Scenario {
   std::vector<Push> pushes;
   RobotVariation variation;  ///< `robot_variation` (robot_variation.h); nominal if absent
 };
+
+/// The physics step of a simulated robot when a scenario sets none [s]: the coarsest step that
+/// divides the robot's cycle into whole steps and at which the closed loop stays converged
+/// (speeds within 1.5 % of those at a quarter of the step, issue 10; doc/simulator.md "The
+/// default physics step"). V6 (12 ms cycle): 0.004 (3 steps per cycle) for a robot without
+/// backlash; 0.002 for one with play in any joint, whose dead band a 4 ms step does not resolve
+/// (worn at 4 ms against 1 ms: forward +2.5 %, turning +5 %; weak_knees: turning -1.9 %). V5
+/// (10 ms): 0.002 (2.5 ms: forward +1.7 % against 0.625 ms on the nominal robot).
+double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation);
+
+/// The same for a cycle of cycle_s [s]: DefaultPhysicsStep(version, variation) if cycle_s is a
+/// whole multiple of it, else the coarsest step below it that is, cycle_s / ceil(cycle_s / that)
+/// (a V6 at a 10 ms cycle: 10 / 3 ms). Never coarser than the robot's converged step.
+double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation,
+                          double cycle_s);
 
 /// Reads and validates a scenario file. @throws ScenarioError (file, line, key in the message).
 Scenario LoadScenario(const std::string& path);

@@ -121,6 +121,7 @@ Replay RunReplay(const record::Record& rec, const sim::RobotVariation& v, const 
   sim::SimOptions so;
   so.version = o.version;
   so.cycle_s = o.cycle_s;
+  so.model.timestep = kReplayPhysicsStep_s;
   so.model.fixed_base = o.fixed_base;
   so.model.fixed_base_height = o.fixed_base_height;
   so.noise = sim::NoNoise();
@@ -426,7 +427,7 @@ FitResult Fit(const std::vector<Log>& logs, const FitOptions& o) {
   };
   FitResult result;
   sim::RobotVariation v;
-  const double dt = sim::ModelOptions{}.timestep;
+  const double dt = kReplayPhysicsStep_s;
   std::vector<const Log*> air, all;
   for (const Log& l : logs) {
     if (l.fixed_base) air.push_back(&l);

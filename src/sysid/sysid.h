@@ -86,6 +86,13 @@ std::vector<Parameter> AirParameters();
 /// Stage 2's: joint_offset_rad of the 11 leg joints [-0.1, 0.1] and imu roll, pitch [-0.1, 0.1].
 std::vector<Parameter> FloorParameters();
 
+/// The replay's physics step [s]: 2 ms, fixed, not a scenario's coarser default
+/// (sim::DefaultPhysicsStep): the fit resolves the delay in whole steps (stage 1's grid), which at
+/// 4 ms would be too coarse for the Nao's few-ms latencies, and 2 ms divides both robots' cycles
+/// (10 and 12 ms). Simulated logs that the fit is to recover come from the same step
+/// (scenarios/sysid/*.yaml set physics_dt_s: 0.002).
+inline constexpr double kReplayPhysicsStep_s = 0.002;
+
 struct ReplayOptions {
   body::RobotVersion version = body::RobotVersion::kV6;
   double cycle_s = 0.012;  ///< the record's cycle [s]

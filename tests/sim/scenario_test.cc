@@ -13,6 +13,7 @@
 
 #include "common/temp_dir.h"
 #include "config/yaml_reader.h"
+#include "sim/runner.h"
 
 namespace lipmwalk::sim {
 namespace {
@@ -144,7 +145,14 @@ GTEST_TEST(ScenarioTest, ErrorsNameTheFileTheLineAndTheKey) {
       {"duration_s: 2\nnoise: loud\n", {"bad.yaml:2:8:", "noise", "loud"}},
       {"duration_s: 2\nlatency: {sensor_frames: -1}\n",
        {"bad.yaml:2:", "latency.sensor_frames", "out of range"}},
-      {"duration_s: 2\ncycle_s: 0.011\n", {"bad.yaml:2:", "cycle_s", "multiple"}},
+      {"duration_s: 2\nphysics_dt_s: 0.002\ncycle_s: 0.011\n",
+       {"bad.yaml:3:10: cycle_s: must be a whole multiple of physics_dt_s (0.002 s)"}},
+      // the robot's own cycle (no cycle_s): the step is the key at fault (issue 10; on 318aef7
+      // this was accepted and failed only in the Simulator's constructor, without file or line)
+      {"duration_s: 2\nrobot: nao_v5\nphysics_dt_s: 0.004\n",
+       {"bad.yaml:3:15: physics_dt_s: nao_v5's cycle of 0.01 s must be a whole multiple of it"}},
+      {"duration_s: 2\nphysics_dt_s: 0.005\n",
+       {"bad.yaml:2:15: physics_dt_s: nao_v6's cycle of 0.012 s must be a whole multiple"}},
       // the engine's controller: a cycle the engine's parameters reject (found by the invariant
       // of fuzz/scenario_file_fuzz.cc: the run failed later, in the engine's constructor)
       {"duration_s: 2\ncycle_s: 0.03\n",
@@ -165,6 +173,79 @@ GTEST_TEST(ScenarioTest, ErrorsNameTheFileTheLineAndTheKey) {
       }
     }
   }
+}
+
+// Issue 10: the physics step when a scenario sets none is the robot's converged default
+// (doc/simulator.md "The default physics step"): 3 steps per 12 ms V6 cycle for a robot without
+// play, 6 with play in any joint (a 4 ms step does not resolve the dead band), 5 per 10 ms V5
+// cycle; an explicit physics_dt_s wins; a cycle that is no multiple of the robot's step takes
+// the coarsest divisor below it. On 318aef7 every robot simulated at 2 ms.
+GTEST_TEST(ScenarioTest, TheDefaultPhysicsStepFollowsTheRobot) {
+  const RobotVariation nominal;
+  RobotVariation play;
+  play.backlash_rad[Index(Joint::kRAnkleRoll)] = 0.001;
+  EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, nominal), 0.004);
+  EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, play), 0.002);
+  EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, nominal), 0.002);
+  EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, play), 0.002);
+  const Scenario v6 = ParseScenario("duration_s: 1\n", "v6");
+  EXPECT_EQ(v6.physics_dt_s, 0.004);
+  EXPECT_EQ(MakeSimOptions(v6).model.timestep, 0.004);
+  const Scenario v5 = ParseScenario("robot: nao_v5\nduration_s: 1\n", "v5");
+  EXPECT_EQ(v5.physics_dt_s, 0.002);
+  EXPECT_EQ(MakeSimOptions(v5).model.timestep, 0.002);
+  // the shipped stand scenario sets cycle_s: 0.012 and no step
+  EXPECT_EQ(LoadScenario(Env("LIPMWALK_SOURCE_DIR") + "/scenarios/stand.yaml").physics_dt_s, 0.004);
+  // the robot the file simulates: the profiles with play (worn, weak_knees, new) and a random
+  // robot at 2 ms, one with only offsets (miscalibrated) at 4 ms
+  for (const char* profile : {"worn", "weak_knees", "new"}) {
+    EXPECT_EQ(ParseScenario(
+                  std::string("duration_s: 1\nrobot_variation: {profile: ") + profile + "}\n", "p")
+                  .physics_dt_s,
+              0.002)
+        << profile;
+  }
+  EXPECT_EQ(ParseScenario("duration_s: 1\nrobot_variation: {random: {seed: 3, spread: 1}}\n", "r")
+                .physics_dt_s,
+            0.002);
+  EXPECT_EQ(
+      ParseScenario("duration_s: 1\nrobot_variation: {profile: miscalibrated}\n", "m").physics_dt_s,
+      0.004);
+  EXPECT_EQ(
+      ParseScenario("duration_s: 1\nrobot_variation: {backlash_rad: {LKneePitch: 0.01}}\n", "b")
+          .physics_dt_s,
+      0.002);
+  // an explicit step wins, finer or coarser (where it divides the cycle)
+  EXPECT_EQ(ParseScenario("duration_s: 1\nphysics_dt_s: 0.001\n", "s").physics_dt_s, 0.001);
+  EXPECT_EQ(
+      ParseScenario("duration_s: 1\nphysics_dt_s: 0.004\nrobot_variation: {profile: worn}\n", "s")
+          .physics_dt_s,
+      0.004);
+  EXPECT_EQ(ParseScenario("robot: nao_v5\nduration_s: 1\nphysics_dt_s: 0.0025\n", "s").physics_dt_s,
+            0.0025);
+  EXPECT_EQ(ParseScenario("robot: nao_v5\nduration_s: 1\nphysics_dt_s: 0.005\n", "s").physics_dt_s,
+            0.005);
+  // a V6 at the V5's 10 ms cycle: 3 steps of 10/3 ms, the coarsest not above 4 ms
+  EXPECT_DOUBLE_EQ(ParseScenario("duration_s: 1\ncycle_s: 0.010\n", "s").physics_dt_s, 0.010 / 3);
+  EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, nominal, 0.016), 0.004);
+  EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, play, 0.005), 0.005 / 3);
+  EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, nominal, 0.005), 0.005 / 3);
+  EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, nominal, 0.002), 0.002);
+}
+
+// The run takes the step: 3 physics steps per cycle on the V6 (6 with play), 5 on the V5, unless
+// the file says.
+GTEST_TEST(ScenarioTest, ARunSimulatesAtTheDefaultStep) {
+  RunOptions o;
+  o.write_files = false;
+  const auto steps = [&](const std::string& text) {
+    const RunResult r = RunScenario(ParseScenario(text, "run.yaml"), o);
+    return static_cast<double>(r.physics_steps) / r.cycles;
+  };
+  EXPECT_EQ(steps("controller: stand\nduration_s: 0.12\n"), 3.0);
+  EXPECT_EQ(steps("robot: nao_v5\ncontroller: stand\nduration_s: 0.1\n"), 5.0);
+  EXPECT_EQ(steps("controller: stand\nduration_s: 0.12\nrobot_variation: {profile: worn}\n"), 6.0);
+  EXPECT_EQ(steps("controller: stand\nduration_s: 0.12\nphysics_dt_s: 0.002\n"), 6.0);
 }
 
 GTEST_TEST(ScenarioTest, OtherControllersKeepTheWholeCycleRange) {

@@ -23,10 +23,12 @@ namespace fs = std::filesystem;
 
 using lipmwalk::testing::TempDir;
 
-// A record of a simulated run: `body` is the scenario text, `v` the hidden robot.
+// A record of a simulated run: `body` is the scenario text, `v` the hidden robot, at the replay's
+// physics step.
 record::Record Simulate(const std::string& body, const sim::RobotVariation& v,
                         const fs::path& file) {
   sim::Scenario s = sim::ParseScenario(body, "test.yaml");
+  s.physics_dt_s = kReplayPhysicsStep_s;  // the replay's model: the same step
   s.variation = v;
   sim::RunOptions o;
   o.write_files = false;
