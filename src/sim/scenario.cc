@@ -244,10 +244,15 @@ Scenario Parse(const YAML::Node& root, const std::string& name) {
 double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation) {
   // measured, doc/simulator.md "The default physics step": closed loop, seeds 1-3, the nominal
   // robot, worn and weak_knees; forward, sideways and turning against a quarter of the step
-  if (version == body::RobotVersion::kV5) return 0.002;
+  constexpr double kFine = 0.002, kCoarse = 0.004;
+  if (version == body::RobotVersion::kV5) return kFine;
   const bool play = std::any_of(variation.backlash_rad.begin(), variation.backlash_rad.end(),
                                 [](double b) { return b > 0.0; });
-  return play ? 0.002 : 0.004;
+  // extra_latency_s is simulated in whole physics steps: keep the finer step's resolution for a
+  // latency that is no whole multiple of the coarse step
+  const double steps = variation.extra_latency_s / kCoarse;
+  const bool latency_fits = std::abs(steps - std::round(steps)) < 1e-6;
+  return play || !latency_fits ? kFine : kCoarse;
 }
 
 double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation,

@@ -89,8 +89,9 @@ struct Scenario {
 /// (speeds within 1.5 % of those at a quarter of the step, issue 10; doc/simulator.md "The
 /// default physics step"). V6 (12 ms cycle): 0.004 (3 steps per cycle) for a robot without
 /// backlash; 0.002 for one with play in any joint, whose dead band a 4 ms step does not resolve
-/// (worn at 4 ms against 1 ms: forward +2.5 %, turning +5 %; weak_knees: turning -1.9 %). V5
-/// (10 ms): 0.002 (2.5 ms: forward +1.7 % against 0.625 ms on the nominal robot).
+/// (at 4 ms against 1 ms: worn forward +2.5 %, turning +5 %; weak_knees turning -1.9 %; new
+/// forward +2.5 %), or with an extra_latency_s that is no whole multiple of 4 ms (simulated in
+/// whole steps). V5 (10 ms): 0.002 (2.5 ms: forward +1.7 % against 0.625 ms, nominal robot).
 double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation);
 
 /// The same for a cycle of cycle_s [s]: DefaultPhysicsStep(version, variation) if cycle_s is a

@@ -177,7 +177,8 @@ GTEST_TEST(ScenarioTest, ErrorsNameTheFileTheLineAndTheKey) {
 
 // Issue 10: the physics step when a scenario sets none is the robot's converged default
 // (doc/simulator.md "The default physics step"): 3 steps per 12 ms V6 cycle for a robot without
-// play, 6 with play in any joint (a 4 ms step does not resolve the dead band), 5 per 10 ms V5
+// play, 6 with play in any joint (a 4 ms step does not resolve the dead band) or an extra latency
+// finer than 4 ms, 5 per 10 ms V5
 // cycle; an explicit physics_dt_s wins; a cycle that is no multiple of the robot's step takes
 // the coarsest divisor below it. On 318aef7 every robot simulated at 2 ms.
 GTEST_TEST(ScenarioTest, TheDefaultPhysicsStepFollowsTheRobot) {
@@ -214,6 +215,13 @@ GTEST_TEST(ScenarioTest, TheDefaultPhysicsStepFollowsTheRobot) {
   EXPECT_EQ(
       ParseScenario("duration_s: 1\nrobot_variation: {backlash_rad: {LKneePitch: 0.01}}\n", "b")
           .physics_dt_s,
+      0.002);
+  // an extra latency in whole 4 ms steps keeps 4 ms; a finer one needs the finer step
+  EXPECT_EQ(
+      ParseScenario("duration_s: 1\nrobot_variation: {extra_latency_s: 0.008}\n", "l").physics_dt_s,
+      0.004);
+  EXPECT_EQ(
+      ParseScenario("duration_s: 1\nrobot_variation: {extra_latency_s: 0.006}\n", "l").physics_dt_s,
       0.002);
   // an explicit step wins, finer or coarser (where it divides the cycle)
   EXPECT_EQ(ParseScenario("duration_s: 1\nphysics_dt_s: 0.001\n", "s").physics_dt_s, 0.001);
