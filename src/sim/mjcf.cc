@@ -332,24 +332,13 @@ class Writer {
   void Equality() {
     Line("<equality>");
     Line("  <!-- one motor drives both HipYawPitch joints: q_R = q_L -->");
-    // MuJoCo raises a time constant below two physics steps to 2 x timestep (refsafe). A soft
-    // constraint's static deflection under a load is (1 - d) d tc^2 x the unresisted
-    // acceleration (a1 = (1 - d) a0 + d a_ref, a_ref = -r / (d tc)^2 at rest): where the step
-    // raises tc, a harder impedance d keeps the deflection of MuJoCo's default d = 0.95 at the
-    // documented tc (4 ms step: tc 8 ms, d 0.988; walking 1.1 mrad at most, as at 2 ms).
-    const double tc = o_.hip_coupling_timeconst, tc_used = std::max(tc, 2.0 * o_.timestep);
-    std::string solimp;
-    if (tc_used > tc) {
-      constexpr double kDefaultImpedance = 0.95;  // MuJoCo's solimp dmax
-      const double c =
-          (1.0 - kDefaultImpedance) * kDefaultImpedance * (tc / tc_used) * (tc / tc_used);
-      const double d = 0.5 * (1.0 + std::sqrt(1.0 - 4.0 * c));
-      solimp = " solimp=\"" + Num(d) + " " + Num(d) + " 0.001\"";
-    }
+    // MuJoCo raises a time constant below two physics steps to 2 x timestep (refsafe): written
+    // as MuJoCo uses it (8 ms at a 4 ms step; doc/simulator.md "The default physics step")
+    const double tc_used = std::max(o_.hip_coupling_timeconst, 2.0 * o_.timestep);
     Line(
         "  <joint name=\"hip_yaw_pitch_coupling\" joint1=\"RHipYawPitch\" joint2=\"LHipYawPitch\" "
         "polycoef=\"0 1 0 0 0\" solref=\"" +
-        Num(tc_used) + " 1\"" + solimp + "/>");
+        Num(tc_used) + " 1\"/>");
     Line("</equality>");
   }
 

@@ -245,9 +245,10 @@ double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& vari
   // measured, doc/simulator.md "The default physics step": closed loop, seeds 1-3, the nominal
   // robot, worn and weak_knees; forward, sideways and turning against a quarter of the step
   constexpr double kFine = 0.002, kCoarse = 0.004;
-  if (version == body::RobotVersion::kV5) return kFine;
   const bool play = std::any_of(variation.backlash_rad.begin(), variation.backlash_rad.end(),
                                 [](double b) { return b > 0.0; });
+  // the V5 with play: worn turning at 2 ms is +2.2 % against 0.5 ms, at 1 ms +0.3 %
+  if (version == body::RobotVersion::kV5) return play ? 0.001 : kFine;
   // extra_latency_s is simulated in whole physics steps: keep the finer step's resolution for a
   // latency that is no whole multiple of the coarse step
   const double steps = variation.extra_latency_s / kCoarse;

@@ -2,12 +2,14 @@
 // sim, about 2 s): a lateral push that the closed loop without it does not hold is held with it,
 // the swing foot landing wider than the gait's own stance.
 //
-// The impulse is from the bisection of doc/balance.md ("The fast loop, measured"): nominal robot,
-// seed 1, stepping on the spot, a push of 0.1 s towards +y at phase 0.2 of a right support phase
-// (the left foot swinging), closed loop. Held with reaction.step off: 3.31 N s (3.38 fell);
-// with it on: 3.44 N s (3.50 fell). 3.40 N s lies between (checked directly: 3.38, 3.40 and 3.42
-// fall without it and are held with it); the margin is one bisection step, what the mechanism
-// gains here, not more. Measured with reaction.threshold_y 25 mm; the 35 mm default gives the
+// The impulse is from a bisection as in doc/balance.md ("The fast loop, measured"): nominal
+// robot, seed 1, stepping on the spot, a push of 0.1 s towards +y at phase 0.2 of a right support
+// phase (the left foot swinging), closed loop. At the default 4 ms physics step (issue 10; the
+// scenario sets none): held with reaction.step off 3.039 N s (3.047 fell), with it on 3.383 N s
+// (3.391 fell); 3.20 N s lies between (checked directly: 3.10, 3.15, 3.20, 3.25 and 3.30 fall
+// without it and are held with it). At the former 2 ms step the bisection gave 3.31 / 3.44 N s
+// and the test pushed 3.40 N s, which at 4 ms falls with it on too. The 2 ms bisection was
+// measured with reaction.threshold_y 25 mm; the 35 mm default gives the
 // same held impulses (3.44 N s on, 12 cases alike). reaction.step is off by default (a walk of the
 // weak_knees profile falls with it, doc/balance.md): the test switches it on and off itself.
 #include <gtest/gtest.h>
@@ -31,7 +33,7 @@ namespace fs = std::filesystem;
 using lipmwalk::testing::TempDir;
 using Log = lipmwalk::sim::testing::LogColumns;
 
-constexpr double kImpulseNs = 3.40;
+constexpr double kImpulseNs = 3.20;
 
 Log RunPush(bool reaction, const TempDir& dir, RunResult* result) {
   const fs::path file = dir.path / "s.yaml";

@@ -178,7 +178,7 @@ GTEST_TEST(ScenarioTest, ErrorsNameTheFileTheLineAndTheKey) {
 // Issue 10: the physics step when a scenario sets none is the robot's converged default
 // (doc/simulator.md "The default physics step"): 3 steps per 12 ms V6 cycle for a robot without
 // play, 6 with play in any joint (a 4 ms step does not resolve the dead band) or an extra latency
-// finer than 4 ms, 5 per 10 ms V5
+// finer than 4 ms, 5 per 10 ms V5 (10 with play)
 // cycle; an explicit physics_dt_s wins; a cycle that is no multiple of the robot's step takes
 // the coarsest divisor below it. On 318aef7 every robot simulated at 2 ms.
 GTEST_TEST(ScenarioTest, TheDefaultPhysicsStepFollowsTheRobot) {
@@ -188,7 +188,7 @@ GTEST_TEST(ScenarioTest, TheDefaultPhysicsStepFollowsTheRobot) {
   EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, nominal), 0.004);
   EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, play), 0.002);
   EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, nominal), 0.002);
-  EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, play), 0.002);
+  EXPECT_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, play), 0.001);
   const Scenario v6 = ParseScenario("duration_s: 1\n", "v6");
   EXPECT_EQ(v6.physics_dt_s, 0.004);
   EXPECT_EQ(MakeSimOptions(v6).model.timestep, 0.004);
@@ -238,6 +238,10 @@ GTEST_TEST(ScenarioTest, TheDefaultPhysicsStepFollowsTheRobot) {
   EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, nominal, 0.016), 0.004);
   EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, play, 0.005), 0.005 / 3);
   EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV5, nominal, 0.005), 0.005 / 3);
+  EXPECT_DOUBLE_EQ(
+      ParseScenario("robot: nao_v5\nduration_s: 1\nrobot_variation: {profile: worn}\n", "v5w")
+          .physics_dt_s,
+      0.001);
   EXPECT_DOUBLE_EQ(DefaultPhysicsStep(body::RobotVersion::kV6, nominal, 0.002), 0.002);
 }
 

@@ -1,7 +1,9 @@
 // The physics step is converged (issue 10): the forward speed at the planner's 0.30 m/s limit
-// (scenarios/walk_forward_max.yaml, open loop, over the steady part from 4 s) differs by less than
-// 1.5 % between the default 2 ms step and a quarter of it, with the servo, the gear friction and
-// the elliptic contact cone of the simulator.
+// (scenarios/walk_forward_max.yaml, over the steady part from 4 s) differs by less than 1.5 %
+// between the default step (the scenario sets none: DefaultPhysicsStep, 4 ms on the V6 without
+// play) and a quarter of it, open loop and closed loop, with the servo, the gear friction, the
+// elliptic contact cone and the hip coupling of the simulator. doc/simulator.md "The default
+// physics step" has the sideways walk, turning and the robots with play.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,8 +22,13 @@ std::string SourceDir() {
   return v != nullptr ? v : ".";
 }
 
-RunResult RunAt(double physics_dt_s) {
+Scenario ForwardMax(bool closed_loop) {
   Scenario s = LoadScenario(SourceDir() + "/scenarios/walk_forward_max.yaml");
+  s.closed_loop = closed_loop;
+  return s;
+}
+
+RunResult RunAt(Scenario s, double physics_dt_s) {
   s.physics_dt_s = physics_dt_s;
   RunOptions o;
   o.write_files = false;
@@ -30,14 +37,26 @@ RunResult RunAt(double physics_dt_s) {
   return RunScenario(s, o);
 }
 
-GTEST_TEST(TimestepTest, ForwardSpeedAgreesWithinOneAndAHalfPercentAtAQuarterOfTheStep) {
-  const RunResult coarse = RunAt(0.002), fine = RunAt(0.0005);
+void ExpectConverged(bool closed_loop) {
+  const Scenario s = ForwardMax(closed_loop);
+  const double h = s.physics_dt_s;  // the file sets none: the default
+  EXPECT_EQ(h, 0.004);
+  const RunResult coarse = RunAt(s, h), fine = RunAt(s, h / 4);
   ASSERT_FALSE(coarse.fell);
   ASSERT_FALSE(fine.fell);
-  const double v2 = coarse.window.gt_mean_velocity.x, v05 = fine.window.gt_mean_velocity.x;
-  std::printf("forward speed: %.4f m/s at 2 ms, %.4f m/s at 0.5 ms (%.2f %%)\n", v2, v05,
-              100.0 * (v2 - v05) / v05);
-  EXPECT_NEAR(v2, v05, 0.015 * v05);
+  const double vc = coarse.window.gt_mean_velocity.x, vf = fine.window.gt_mean_velocity.x;
+  std::printf("%s loop, forward speed: %.4f m/s at %.2g ms, %.4f m/s at %.2g ms (%+.2f %%)\n",
+              closed_loop ? "closed" : "open", vc, 1e3 * h, vf, 1e3 * h / 4,
+              100.0 * (vc - vf) / vf);
+  EXPECT_NEAR(vc, vf, 0.015 * vf);
+}
+
+GTEST_TEST(TimestepTest, ForwardSpeedAgreesWithinOneAndAHalfPercentAtAQuarterOfTheStep) {
+  ExpectConverged(false);
+}
+
+GTEST_TEST(TimestepTest, TheClosedLoopAgreesWithinOneAndAHalfPercentAtAQuarterOfTheStep) {
+  ExpectConverged(true);
 }
 
 }  // namespace
