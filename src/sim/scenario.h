@@ -4,7 +4,8 @@
 //   controller: stand       # which Controller drives the robot (controller_factory.h)
 //   cycle_s: 0.012          # engine cycle [s]; default: the robot's (V6 0.012, V5 0.010)
 //   physics_dt_s: 0.004     # physics step [s]; cycle_s must be a whole multiple of it; default:
-//                           # DefaultPhysicsStep (V6 0.004, or 0.002 with backlash; V5 0.002)
+//                           # DefaultPhysicsStep (V6 0.004, 0.002 with backlash; V5 0.002,
+//                           # 0.001 with backlash)
 //   duration_s: 20          # simulated time [s] (required)
 //   seed: 1                 # seeds sensor noise and biases
 //   noise: default          # default | none | {base: default|none, <SensorNoise field>: value}
@@ -91,7 +92,8 @@ struct Scenario {
 /// backlash; 0.002 for one with play in any joint, whose dead band a 4 ms step does not resolve
 /// (at 4 ms against 1 ms: worn forward +2.5 %, turning +5 %; weak_knees turning -1.9 %; new
 /// forward +2.5 %), or with an extra_latency_s that is no whole multiple of 4 ms (simulated in
-/// whole steps). V5 (10 ms): 0.002 (2.5 ms: forward +1.7 % against 0.625 ms, nominal robot).
+/// whole steps). V5 (10 ms): 0.002 (2.5 ms: forward +1.7 % against 0.625 ms, nominal robot);
+/// 0.001 with play (worn turning at 2 ms: +2.2 % against 0.5 ms).
 double DefaultPhysicsStep(body::RobotVersion version, const RobotVariation& variation);
 
 /// The same for a cycle of cycle_s [s]: DefaultPhysicsStep(version, variation) if cycle_s is a
