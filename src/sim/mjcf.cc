@@ -1,5 +1,6 @@
 #include "sim/mjcf.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -331,10 +332,13 @@ class Writer {
   void Equality() {
     Line("<equality>");
     Line("  <!-- one motor drives both HipYawPitch joints: q_R = q_L -->");
+    // MuJoCo raises a time constant below two physics steps to 2 x timestep (refsafe): written
+    // as MuJoCo uses it (8 ms at a 4 ms step; doc/simulator.md "The default physics step")
+    const double tc_used = std::max(o_.hip_coupling_timeconst, 2.0 * o_.timestep);
     Line(
         "  <joint name=\"hip_yaw_pitch_coupling\" joint1=\"RHipYawPitch\" joint2=\"LHipYawPitch\" "
         "polycoef=\"0 1 0 0 0\" solref=\"" +
-        Num(o_.hip_coupling_timeconst) + " 1\"/>");
+        Num(tc_used) + " 1\"/>");
     Line("</equality>");
   }
 
