@@ -225,6 +225,11 @@ struct ReactionParams {
   /// step can catch it), both hip rolls get this times the torso roll rate [rad s/rad] (0 = off).
   double hip_roll_gain = 0.0;
   double max_hip_roll = 0.15;  ///< largest hip roll offset of the hip strategy [rad]
+  /// The push gate (push_reaction.h UpdatePushGate): while the capture point deviation exceeds
+  /// this on either axis, and for gate_hold after, the slow loop's estimates and the innovation
+  /// bias hold (a push is not an offset) [m] (0 = off).
+  double gate_threshold = 0.0;
+  double gate_hold = 1.0;  ///< how long they hold after the deviation is back [s]
 };
 
 struct StiffnessParams {
@@ -388,6 +393,8 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("reaction.velocity_filter", re.velocity_filter, ParamRange{0.01, 1.0}, "-");
   visit("reaction.hip_roll_gain", re.hip_roll_gain, ParamRange{-1.0, 1.0}, "rad s/rad");
   visit("reaction.max_hip_roll", re.max_hip_roll, ParamRange{0.0, 0.4}, "rad");
+  visit("reaction.gate_threshold", re.gate_threshold, ParamRange{0.0, 0.2}, "m");
+  visit("reaction.gate_hold", re.gate_hold, ParamRange{0.0, 5.0}, "s");
 
   auto& sf = p.stiffness;
   visit("stiffness.legs", sf.legs, ParamRange{0.0, 1.0}, "-");

@@ -18,6 +18,9 @@ constexpr double kMinShiftChange = 0.005;
 constexpr double kSlopeStep = 1e-4;
 // The hip strategy's offset fades by this factor per cycle once the capture point is back [-].
 constexpr double kHipFade = 0.8;
+// The push gate's hold counts down by the cycle time; what is left below this is the rounding of
+// the subtractions, not time to hold [s].
+constexpr double kHoldRounding = 1e-9;
 
 }  // namespace
 
@@ -159,6 +162,20 @@ double HipRollOffset(const ReactionParams& params, double support_sign, double r
     state->hip_roll *= kHipFade;
   }
   return state->hip_roll;
+}
+
+bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& xi, double dt,
+                    PushGateState* state) noexcept {
+  if (!(params.gate_threshold > 0.0)) {
+    state->hold_s = 0.0;
+    return false;
+  }
+  if (xi.allFinite() && xi.cwiseAbs().maxCoeff() > params.gate_threshold) {
+    state->hold_s = std::max(params.gate_hold, dt);
+  } else {
+    state->hold_s = std::max(0.0, state->hold_s - std::max(0.0, dt));
+  }
+  return state->hold_s > kHoldRounding;
 }
 
 }  // namespace lipmwalk::engine

@@ -46,6 +46,25 @@ struct PushReactionState {
   double hip_roll = 0.0;  ///< the hip strategy's current offset [rad]
 };
 
+/// The push gate's state: how long the slow estimates still hold [s].
+struct PushGateState {
+  double hold_s = 0.0;
+};
+
+/// The push gate (issue 12: a push is not an offset). The slow loop (observer/slow_loop.h: the
+/// CoM offset the commanded CoM absorbs, the duration and step ratios) and the observer's
+/// innovation bias integrate the measured minus expected CoM as if it were the robot's own; a
+/// push makes that deviation 15-80 mm for a second, and the integrators carry it (the offset
+/// saturates at observer.max_offset within about 0.5 s) into the steps after it. The gate holds
+/// them: when the capture point deviation xi (PushReactionState::xi, measured, no filter) leaves
+/// by more than reaction.gate_threshold on either axis, and for reaction.gate_hold after it is
+/// back. Returns true while they hold. gate_threshold <= 0 (off) or a non-finite xi: never holds
+/// (a non-finite xi: the hold left runs out). Allocation-free, noexcept.
+/// @param xi  capture point deviation (x, y) in Q [m]
+/// @param dt  cycle time [s]
+bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& xi, double dt,
+                    PushGateState* state) noexcept;
+
 /// The capture point's deviation ξ = e + ė / k per axis [m] (k > 0 per axis [1/s]).
 Eigen::Vector2d CapturePointDeviation(const Eigen::Vector2d& e, const Eigen::Vector2d& e_rate,
                                       const Eigen::Vector2d& k);

@@ -134,6 +134,7 @@ struct WalkingEngine::Impl {
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
     reaction = engine::PushReactionState{};
+    push_gate = engine::PushGateState{};
     com_offset = observer::ComOffsetState{};
     planned_duration = 0.0;
     duration_ratio = observer::RatioEstimate{};
@@ -583,6 +584,10 @@ struct WalkingEngine::Impl {
     // the request, latched in the odometry frame
     planner::LatchRequest(request_in_force, RobotFrame(), &request);
 
+    // beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation
+    const bool push_hold = engine::UpdatePushGate(
+        params.reaction, reaction.have_last ? reaction.e : Eigen::Vector2d::Zero(), dt, &push_gate);
+
     // advance the in-sync phase; hand over at the support change
     if (walk_state == WalkState::kStanding) {
       if (blend >= 1.0 && planner::WantsToWalk(params.planner, request, RobotFrame())) {
@@ -599,7 +604,7 @@ struct WalkingEngine::Impl {
       ph.t += dt;
       if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
         const double overshoot = ph.t - ph.t_e;
-        UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok);
+        UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok && !push_hold);
         sideways_T_landing = sideways_T_next;
         X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
         engine::ShiftQueue(&queue);
@@ -649,11 +654,12 @@ struct WalkingEngine::Impl {
       // beyond the paper: the constant part of the error is a bias, not a motion to correct
       const Eigen::Vector2d raw = x_m - expected.p_QC;
       const double tau = params.observer.bias_time_constant;
-      if (tau > 0.0 && s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
+      if (tau > 0.0 && s0.pendulum.type == PhaseType::kWalk && measurement_ok && !push_hold) {
         innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
       }
       // the slow loop: the persistent offset, which the commanded CoM absorbs (slow_loop.h)
-      if (params.observer.enabled && s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
+      if (params.observer.enabled && s0.pendulum.type == PhaseType::kWalk && measurement_ok &&
+          !push_hold) {
         observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
                                   params.observer.max_offset, &com_offset);
       }
@@ -977,6 +983,7 @@ struct WalkingEngine::Impl {
   Eigen::Vector3d p_FT = Eigen::Vector3d::Zero();             // torso in the commanded frame [m]
   Eigen::Vector2d innovation_bias = Eigen::Vector2d::Zero();  // constant part of x_m - x_e [m]
   engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
+  engine::PushGateState push_gate;           // a push is not an offset: the slow estimates hold
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
   observer::RatioEstimate duration_ratio;    // executed / planned single support duration
   observer::RatioEstimate step_ratio_x;      // measured / commanded forward step

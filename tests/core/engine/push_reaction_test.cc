@@ -10,6 +10,7 @@
 
 #include "core/engine/gait_geometry.h"
 #include "core/engine/swing_trajectory.h"
+#include "core/observer/slow_loop.h"
 #include "core/pendulum/pendulum_phase.h"
 
 namespace lipmwalk::engine {
@@ -257,6 +258,66 @@ GTEST_TEST(PushReactionTest, HipStrategyActsOnlyTowardsTheSupportSideAndFades) {
   PushReactionState off;
   off.xi = {0.0, 0.05};
   EXPECT_EQ(HipRollOffset(p, left_support, -2.0, true, &off), 0.0);
+}
+
+GTEST_TEST(PushReactionTest, PushGateHoldsWhileTheCapturePointLeavesAndForGateHoldAfter) {
+  ReactionParams p;
+  p.gate_threshold = 0.03;
+  p.gate_hold = 0.06;  // 5 cycles of 12 ms
+  const double dt = 0.012;
+  PushGateState s;
+  EXPECT_FALSE(UpdatePushGate(p, {0.029, -0.029}, dt, &s));  // inside on both axes
+  EXPECT_TRUE(UpdatePushGate(p, {0.0, -0.031}, dt, &s));     // y leaves
+  EXPECT_TRUE(UpdatePushGate(p, {0.031, 0.0}, dt, &s));      // x leaves: the hold restarts
+  // back inside: it holds gate_hold = 5 cycles more, then releases
+  int held = 0;
+  while (UpdatePushGate(p, {0.0, 0.0}, dt, &s) && held < 100) ++held;
+  EXPECT_EQ(held, 4);  // 0.06 - 4 dt > 0, 0.06 - 5 dt = 0 (released on the fifth)
+  EXPECT_FALSE(UpdatePushGate(p, {0.0, 0.0}, dt, &s));
+  // a NaN never starts a hold
+  EXPECT_FALSE(UpdatePushGate(p, {std::nan(""), 0.0}, dt, &s));
+  // off: never holds, and switching it off releases a running hold
+  EXPECT_TRUE(UpdatePushGate(p, {0.0, 0.05}, dt, &s));
+  p.gate_threshold = 0.0;
+  EXPECT_FALSE(UpdatePushGate(p, {0.0, 0.05}, dt, &s));
+  EXPECT_EQ(s.hold_s, 0.0);
+}
+
+GTEST_TEST(PushReactionTest, PushGateKeepsAPushOutOfTheSlowLoopsOffset) {
+  // the slow loop's offset integrator (observer/slow_loop.h: tau 2 s, saturated at 15 mm) on a
+  // robot with a constant 4 mm offset, pushed: the deviation jumps to 60 mm for 0.5 s. Without the
+  // gate the integrator takes 0.006 of it per cycle and saturates at 15 mm (analytically: 4 mm +
+  // 0.5 s / 2 s x 56 mm = 18 mm > 15 mm); with it the offset stays at what the robot's own
+  // 4 mm gave it before the push.
+  ReactionParams p;
+  p.gate_threshold = 0.03;
+  p.gate_hold = 1.0;
+  const double dt = 0.012, tau = 2.0, max_offset = 0.015, d = 0.004;
+  for (bool gate : {false, true}) {
+    p.gate_threshold = gate ? 0.03 : 0.0;
+    observer::ComOffsetState off;
+    PushGateState g;
+    double before = 0.0;
+    for (int i = 0; i < 3000; ++i) {  // 36 s walking: the offset converges to d
+      const Eigen::Vector2d residual(0.0, d - off.offset.y());
+      if (!UpdatePushGate(p, residual, dt, &g)) {
+        observer::UpdateComOffset(residual, dt, tau, max_offset, &off);
+      }
+    }
+    before = off.offset.y();
+    EXPECT_NEAR(before, d, 1e-6);
+    for (int i = 0; i < 42; ++i) {  // the push: 0.5 s at 60 mm
+      const Eigen::Vector2d residual(0.0, 0.06 - off.offset.y());
+      if (!UpdatePushGate(p, residual, dt, &g)) {
+        observer::UpdateComOffset(residual, dt, tau, max_offset, &off);
+      }
+    }
+    if (gate) {
+      EXPECT_EQ(off.offset.y(), before);
+    } else {
+      EXPECT_EQ(off.offset.y(), max_offset);
+    }
+  }
 }
 
 }  // namespace
