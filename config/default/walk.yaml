@@ -105,7 +105,7 @@ reaction:                        # beyond the paper: the fast loop against pushe
   velocity_filter: 0.5           # [-] low-pass weight per cycle of the deviation's rate
   hip_roll_gain: 0.0             # [rad s/rad] hip strategy: both hip rolls get this times the torso roll rate while the capture point leaves over the support foot's outside (0 = off)
   max_hip_roll: 0.15             # [rad] largest hip roll offset of the hip strategy
-  gate_threshold: 0.0            # [m] the push gate: while the measured capture point deviation exceeds this (either axis), and for gate_hold after, the slow loop's estimates and the innovation bias hold (a push is not an offset; 0 = off)
+  gate_threshold: 0.04           # [m] the push gate: while the measured CoM deviation (measured minus expected minus bias) exceeds this on either axis, and for gate_hold after, the slow loop's estimates and the innovation bias hold (a push is not an offset; 0 = off; doc/balance.md "The push gate")
   gate_hold: 1.0                 # [s] how long they hold after the deviation is back
 
 stiffness:                       # the Nao's joint stiffness scale, 0..1

@@ -225,10 +225,12 @@ struct ReactionParams {
   /// step can catch it), both hip rolls get this times the torso roll rate [rad s/rad] (0 = off).
   double hip_roll_gain = 0.0;
   double max_hip_roll = 0.15;  ///< largest hip roll offset of the hip strategy [rad]
-  /// The push gate (push_reaction.h UpdatePushGate): while the capture point deviation exceeds
-  /// this on either axis, and for gate_hold after, the slow loop's estimates and the innovation
-  /// bias hold (a push is not an offset) [m] (0 = off).
-  double gate_threshold = 0.0;
+  /// The push gate (push_reaction.h UpdatePushGate): while the measured CoM's deviation from the
+  /// expected one (minus the innovation bias) exceeds this on either axis, and for gate_hold
+  /// after, the slow loop's estimates and the innovation bias hold (a push is not an offset) [m]
+  /// (0 = off). 40 mm: no normal walk of the population robots checked reaches it but two
+  /// sideways-backward walks (doc/balance.md "The push gate"); 20-30 mm made one of them fall.
+  double gate_threshold = 0.04;
   double gate_hold = 1.0;  ///< how long they hold after the deviation is back [s]
 };
 

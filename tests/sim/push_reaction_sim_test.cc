@@ -70,13 +70,14 @@ GTEST_TEST(PushReactionSimTest, CaptureStepHoldsAPushTheClosedLoopWithoutItDoesN
   EXPECT_GT(after, before + 0.02);
 }
 
-// The push gate (push_reaction.h UpdatePushGate): the slow loop's CoM offset integrates a push as
-// if it were the robot's own offset and the commanded CoM absorbs it in the steps after the push.
-// Nominal robot, seed 1, on the spot, +y at phase 0.5 of a right support phase, closed loop,
-// physics_dt_s 0.002 (set here: the impulses were bisected at that step). Bisected (doc/balance.md,
-// "Why the slow loop holds smaller pushes"): held 2.75 N s without the gate (2.8125 fell; 2.78
-// held, 2.82 and 2.85 fell), 2.875 with it at 20 mm (2.9375 fell; 2.82 and 2.85 held); with the
-// offset integrator off altogether 3.00. 2.84 N s lies between: held only with the gate.
+// The push gate (push_reaction.h UpdatePushGate, reaction.gate_threshold 40 mm by default): the
+// slow loop's CoM offset integrates a push as if it were the robot's own offset and the commanded
+// CoM absorbs it in the steps after the push. Nominal robot, seed 1, on the spot, +y at phase 0.5
+// of a right support phase, closed loop, physics_dt_s 0.002 (set here: the impulses were bisected
+// at that step). Bisected (doc/balance.md, "The push gate"): held 2.75 N s without the gate
+// (2.8125 fell; 2.78 held, 2.82 and 2.85 fell), 2.875 with it at 40 mm (2.9375 fell; the same at
+// 20 and 30 mm; 2.82 and 2.85 held at 20 mm); with the offset integrator off altogether 3.00.
+// 2.84 N s lies between: held only with the gate. The test sets the threshold both ways itself.
 constexpr double kGateImpulseNs = 2.84;
 
 RunResult RunGatePush(double gate_threshold_m, const TempDir& dir) {
@@ -99,7 +100,7 @@ RunResult RunGatePush(double gate_threshold_m, const TempDir& dir) {
 GTEST_TEST(PushReactionSimTest, PushGateHoldsAPushTheSlowLoopsOffsetOtherwiseLoses) {
   const TempDir dir_off("gate_off"), dir_on("gate_on");
   const RunResult off = RunGatePush(0.0, dir_off);
-  const RunResult on = RunGatePush(0.02, dir_on);
+  const RunResult on = RunGatePush(0.04, dir_on);
   EXPECT_TRUE(off.fell) << "without the push gate " << kGateImpulseNs << " N s should fall";
   EXPECT_FALSE(on.fell) << "with the push gate " << kGateImpulseNs << " N s should be held";
 }

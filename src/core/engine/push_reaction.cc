@@ -164,13 +164,13 @@ double HipRollOffset(const ReactionParams& params, double support_sign, double r
   return state->hip_roll;
 }
 
-bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& xi, double dt,
+bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& e, double dt,
                     PushGateState* state) noexcept {
   if (!(params.gate_threshold > 0.0)) {
     state->hold_s = 0.0;
     return false;
   }
-  if (xi.allFinite() && xi.cwiseAbs().maxCoeff() > params.gate_threshold) {
+  if (e.allFinite() && e.cwiseAbs().maxCoeff() > params.gate_threshold) {
     state->hold_s = std::max(params.gate_hold, dt);
   } else {
     state->hold_s = std::max(0.0, state->hold_s - std::max(0.0, dt));

@@ -23,7 +23,9 @@
 //   - the hip strategy: when ξ leaves towards the support foot's outside (the foot being tipped
 //     over cannot step; the swing foot on the other side cannot reach), both hip rolls get
 //     reaction.hip_roll_gain times the torso's roll rate (at most reaction.max_hip_roll), fading
-//     out (×0.8 per cycle) when ξ is back.
+//     out (×0.8 per cycle) when ξ is back;
+//   - the push gate (on by default): while the deviation e is beyond reaction.gate_threshold,
+//     and for reaction.gate_hold after, the slow loop's integrators hold (UpdatePushGate).
 //
 // Everything here is allocation-free and noexcept, and knows nothing of the simulated robot.
 #pragma once
@@ -54,15 +56,18 @@ struct PushGateState {
 /// The push gate (issue 12: a push is not an offset). The slow loop (observer/slow_loop.h: the
 /// CoM offset the commanded CoM absorbs, the duration and step ratios) and the observer's
 /// innovation bias integrate the measured minus expected CoM as if it were the robot's own; a
-/// push makes that deviation 15-80 mm for a second, and the integrators carry it (the offset
-/// saturates at observer.max_offset within about 0.5 s) into the steps after it. The gate holds
-/// them: when the capture point deviation xi (PushReactionState::xi, measured, no filter) leaves
-/// by more than reaction.gate_threshold on either axis, and for reaction.gate_hold after it is
-/// back. Returns true while they hold. gate_threshold <= 0 (off) or a non-finite xi: never holds
-/// (a non-finite xi: the hold left runs out). Allocation-free, noexcept.
-/// @param xi  capture point deviation (x, y) in Q [m]
+/// push makes that deviation 15-80 mm for a second, and the offset integrator carries it into the
+/// steps after the push (it saturates at observer.max_offset within about 0.5 s). The gate holds
+/// them: when the deviation e (PushReactionState::e: measured minus expected minus the innovation
+/// bias, no filter, no observer delay) leaves by more than reaction.gate_threshold on either axis,
+/// and for reaction.gate_hold after it is back. Returns true while they hold. gate_threshold <= 0
+/// (off): never holds; a non-finite e starts no hold. Why e and not the capture point ξ: on the
+/// imperfect robots ξ's rate term reaches 40-130 mm in plain walks (no threshold separates a
+/// push), e stays within 10-20 mm but in two sideways-backward walks (doc/balance.md).
+/// Allocation-free, noexcept.
+/// @param e   deviation (x, y) in Q [m]
 /// @param dt  cycle time [s]
-bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& xi, double dt,
+bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& e, double dt,
                     PushGateState* state) noexcept;
 
 /// The capture point's deviation ξ = e + ė / k per axis [m] (k > 0 per axis [1/s]).

@@ -260,7 +260,7 @@ GTEST_TEST(PushReactionTest, HipStrategyActsOnlyTowardsTheSupportSideAndFades) {
   EXPECT_EQ(HipRollOffset(p, left_support, -2.0, true, &off), 0.0);
 }
 
-GTEST_TEST(PushReactionTest, PushGateHoldsWhileTheCapturePointLeavesAndForGateHoldAfter) {
+GTEST_TEST(PushReactionTest, PushGateHoldsWhileTheDeviationLeavesAndForGateHoldAfter) {
   ReactionParams p;
   p.gate_threshold = 0.03;
   p.gate_hold = 0.06;  // 5 cycles of 12 ms
