@@ -12,6 +12,9 @@
 // measured with reaction.threshold_y 25 mm; the 35 mm default gives the
 // same held impulses (3.44 N s on, 12 cases alike). reaction.step is off by default (a walk of the
 // weak_knees profile falls with it, doc/balance.md): the test switches it on and off itself.
+// The bisection was made before the push gate (below) existed: this test isolates the capture
+// step and switches the gate off (reaction.gate_threshold 0); with the gate on the step-off run
+// holds 3.20 N s too.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -39,7 +42,7 @@ Log RunPush(bool reaction, const TempDir& dir, RunResult* result) {
   const fs::path file = dir.path / "s.yaml";
   std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
                          "closed_loop: true\n"
-                         "params: {reaction: {step: "
+                         "params: {reaction: {gate_threshold: 0, step: "
                       << (reaction ? "true" : "false")
                       << "}}\n"
                          "commands:\n  - {t: 0, mode: stand}\n"
