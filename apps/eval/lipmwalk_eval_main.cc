@@ -190,9 +190,11 @@ int main(int argc, char** argv) {
   int seeds = 0;    // 0: the mode's default
   int robots = -1;  // -1: the single nominal robot
   bool sensitivity = false, no_game_half = false;
-  bool balance = false;      // --balance: src/eval/balance_protocol.h
-  bool pushes_only = false;  // --pushes-only: the balance mode's pushes alone
-  bool odometry = false;     // --odometry: src/eval/odometry_courses.h
+  bool balance = false;                      // --balance: src/eval/balance_protocol.h
+  bool pushes_only = false;                  // --pushes-only: the balance mode's pushes alone
+  bool odometry = false;                     // --odometry: src/eval/odometry_courses.h
+  std::vector<std::string> odometry_items;   // --odometry-items: a subset of them
+  std::vector<std::string> odometry_robots;  // --odometry-robot: of the population
   std::string out_dir;
   std::vector<std::string> param_files;
   std::vector<std::string> compare_dirs;  // --compare: src/eval/ablation.h
@@ -251,6 +253,16 @@ int main(int argc, char** argv) {
       ->excludes("--sensitivity")
       ->excludes("--balance")
       ->excludes(video_opt);
+  app.add_option("--odometry-items", odometry_items,
+                 "With --odometry: only these (course names, targets, drift_0.20, drift_0.30)")
+      ->delimiter(',')
+      ->needs("--odometry")
+      ->type_name("ITEM,...");
+  app.add_option("--odometry-robot", odometry_robots,
+                 "With --odometry: only these robots of the population (nominal, worn, random:2)")
+      ->delimiter(',')
+      ->needs("--odometry")
+      ->type_name("NAME,...");
   lipmwalk::exec::ExecOptions exec_options;  // --executor ... (src/exec, doc/cluster.md)
   lipmwalk::exec::AddExecOptions(app, &exec_options);
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
@@ -317,7 +329,7 @@ int main(int argc, char** argv) {
   }
   if (odometry) {
     return ev::RunOdometryMode(robots, seeds, quick, jobs, param_files, out_dir, command,
-                               ev::GitCommit(SourceDir()));
+                               ev::GitCommit(SourceDir()), odometry_items, odometry_robots);
   }
   const bool render = video < 0 ? !quick && robots < 0 && !sensitivity : video == 1;
 

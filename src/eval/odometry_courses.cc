@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 
 #include "config/params_yaml.h"
 #include "eval/experiment.h"
@@ -302,6 +303,10 @@ OdometryResult RunOdometry(const std::vector<PopulationRobot>& robots,
   for (const std::string& file : options.param_files) config::ApplyParamsFile(file, &params);
   const std::string params_yaml = ParamsYaml(params);
 
+  const auto wanted = [&](const std::string& item) {
+    return options.items.empty() ||
+           std::find(options.items.begin(), options.items.end(), item) != options.items.end();
+  };
   std::vector<Job> jobs;
   const std::vector<CourseSpec> courses = OdometryCourses();
   std::vector<Pose2> targets = TargetAccuracyTargets();
@@ -309,6 +314,7 @@ OdometryResult RunOdometry(const std::vector<PopulationRobot>& robots,
   for (const PopulationRobot& robot : robots) {
     for (int s = 1; s <= options.seeds; ++s) {
       for (const CourseSpec& c : courses) {
+        if (!wanted(c.name)) continue;
         Job j;
         j.item = c.name;
         j.legs = c.legs;
@@ -317,7 +323,7 @@ OdometryResult RunOdometry(const std::vector<PopulationRobot>& robots,
         j.keep_path = s == 1 && &robot == &robots.front();
         jobs.push_back(j);
       }
-      for (std::size_t i = 0; i < targets.size(); ++i) {
+      for (std::size_t i = 0; i < targets.size() && wanted("targets"); ++i) {
         Job j;
         j.kind = OdometryRunKind::kTarget;
         j.item = "target_" + std::to_string(i);
@@ -329,6 +335,7 @@ OdometryResult RunOdometry(const std::vector<PopulationRobot>& robots,
       }
       for (double v : kDriftSpeeds) {
         if (options.quick && v > 0.25) continue;
+        if (!wanted("drift_" + Fixed(v, 2))) continue;
         Job j;
         j.kind = OdometryRunKind::kDrift;
         j.item = "drift_" + Fixed(v, 2);
@@ -566,17 +573,29 @@ std::string FormatCoursePathsSvg(const OdometryResult& r) {
 
 int RunOdometryMode(int random_robots, int seeds, bool quick, int jobs,
                     const std::vector<std::string>& param_files, const std::string& out_dir,
-                    const std::string& command, const std::string& commit) {
+                    const std::string& command, const std::string& commit,
+                    const std::vector<std::string>& items,
+                    const std::vector<std::string>& robot_names) {
   namespace fs = std::filesystem;
   try {
     std::vector<PopulationRobot> robots =
         BuildPopulation(std::max(0, random_robots), sim::DefaultProfileDir());
     if (random_robots < 0) robots.resize(1);  // the nominal robot alone
+    if (!robot_names.empty()) {
+      robots.erase(std::remove_if(robots.begin(), robots.end(),
+                                  [&](const PopulationRobot& r) {
+                                    return std::find(robot_names.begin(), robot_names.end(),
+                                                     r.name) == robot_names.end();
+                                  }),
+                   robots.end());
+      if (robots.empty()) throw std::invalid_argument("--odometry-robot: no such robot");
+    }
     OdometryOptions o;
     o.quick = quick;
     o.seeds = seeds > 0 ? seeds : (quick ? 1 : 3);
     o.workers = jobs > 0 ? jobs : DefaultWorkers();
     o.param_files = param_files;
+    o.items = items;
     fs::create_directories(out_dir);
     std::fprintf(stderr, "lipmwalk-eval: odometry (%s), %zu robot(s), %d seed(s), %d worker(s)\n",
                  quick ? "quick" : "full", robots.size(), o.seeds, o.workers);

@@ -135,6 +135,11 @@ struct OdometryOptions {
   int workers = 2;
   bool quick = false;  ///< 1 seed, 4 targets, the drift at 0.2 m/s only
   std::vector<std::string> param_files;
+  /// Only these items (empty: all): course names, "targets" (every target_<i>), "drift_0.20",
+  /// "drift_0.30" (a subset sized to a shared machine; the report's tables hold what ran)
+  std::vector<std::string> items;
+  /// Only the robots of these names (PopulationRobot::name; empty: all)
+  std::vector<std::string> robot_names;
 };
 
 struct OdometryResult {
@@ -168,8 +173,11 @@ std::string FormatCoursePathsSvg(const OdometryResult& result);
 /// `lipmwalk-eval --odometry`: robots (random_robots < 0: the nominal robot alone; else the
 /// population with that many random robots), writes DIR/metrics.json, report.md,
 /// odometry_paths.svg. Returns the exit status (0 done, 1 a run failed).
+/// `items`, `robot_names`: OdometryOptions::items, ::robot_names.
 int RunOdometryMode(int random_robots, int seeds, bool quick, int jobs,
                     const std::vector<std::string>& param_files, const std::string& out_dir,
-                    const std::string& command, const std::string& commit);
+                    const std::string& command, const std::string& commit,
+                    const std::vector<std::string>& items = {},
+                    const std::vector<std::string>& robot_names = {});
 
 }  // namespace lipmwalk::eval
