@@ -269,7 +269,7 @@ struct WalkingEngine::Impl {
           observer::TakeGyroStep(params.cycle_time, kGyroBias, &gyro_yaw);
       fused = odometry::FuseStepRotation(kinematic_theta, slip_var,
                                          WrapAngle(commanded.theta - TorsoTurn(slot) + gyro.yaw),
-                                         gyro.var, gyro.valid);
+                                         gyro.step_var, gyro.valid, gyro.var);
     }
     step.theta = fused.theta;
     cov_WQ = odometry::PropagateCovariance(X_WQ, cov_WQ, step,

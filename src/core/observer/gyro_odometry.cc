@@ -85,6 +85,7 @@ GyroStep TakeGyroStep(double dt, const GyroBiasParams& params, GyroYawState* sta
   const double T = state->step_time;
   const double t = state->bias_walk_time;
   step.var = state->bias_var * ((t + T) * (t + T) - t * t) + state->rate_var * dt * T;
+  step.step_var = state->bias_var * T * T + state->rate_var * dt * T;
   state->bias_walk_time += T;
   state->in_place_steps = step.valid && state->step_in_place ? state->in_place_steps + 1 : 0;
   const double mean = T > 0.0 ? state->step_raw / T : 0.0;

@@ -114,6 +114,9 @@ void StartGyroStep(GyroYawState* state);
 struct GyroStep {
   double yaw = 0.0;
   double var = 0.0;
+  /// The variance of the step's own error, bias_var T² + rate_var dt T (what the fusion with the
+  /// kinematic step weighs, core/odometry/odometry_model.h) [rad²]
+  double step_var = 0.0;
   double duration = 0.0;
   bool valid = false;
 };

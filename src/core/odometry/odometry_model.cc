@@ -6,7 +6,7 @@
 namespace lipmwalk::odometry {
 
 FusedRotation FuseStepRotation(double kinematic, double kinematic_var, double gyro, double gyro_var,
-                               bool gyro_valid) {
+                               bool gyro_valid, double gyro_heading_var) {
   FusedRotation f;
   const double vk = std::max(kinematic_var, 1e-12);
   if (!gyro_valid || !std::isfinite(gyro) ||
@@ -18,7 +18,12 @@ FusedRotation FuseStepRotation(double kinematic, double kinematic_var, double gy
   const double vg = std::max(gyro_var, 1e-12);
   f.gyro_weight = vk / (vk + vg);
   f.theta = WrapAngle(kinematic + f.gyro_weight * WrapAngle(gyro - kinematic));
-  f.var = f.gyro_weight * vg;
+  if (gyro_heading_var < 0.0) {
+    f.var = f.gyro_weight * vg;  // = (1 − w)² vk + w² vg for independent steps
+  } else {
+    const double u = 1.0 - f.gyro_weight;
+    f.var = u * u * vk + f.gyro_weight * f.gyro_weight * gyro_heading_var;
+  }
   return f;
 }
 

@@ -3,17 +3,26 @@
 // self-locator.
 //
 // A step's rotation has two estimates (walking_engine.cc ExecutedStep):
-//  - the gyro's (core/observer/gyro_odometry.h): the heading change of the torso over the phase,
-//    with the variance of its bias estimate times the phase duration squared plus the integrated
-//    white noise (observer::GyroStep::var; about (0.0003 rad)² per phase after a 1 s stand);
+//  - the gyro's (core/observer/gyro_odometry.h): the heading change of the torso over the phase.
+//    Its own error is the bias estimate's error times the phase's duration plus the integrated
+//    white noise (observer::GyroStep::step_var: bias_var T² + rate_var dt T, about (0.0002 rad)²
+//    per phase after a 1 s stand); the heading's variance grows by more (GyroStep::var: the
+//    correlation with the bias error of the steps before, bias_var ((t + T)² − t²));
 //  - the kinematic one, the feet's relative yaw measured from the joints at the support change
 //    (or the commanded one without a valid measurement): blind to the sole's yaw slip on the
 //    floor, which is its error, kSlipYawStd per step.
 // They are fused by their inverse variances (the minimum-variance, Kalman, combination of two
-// independent estimates): θ = θ_k + w (θ_g − θ_k), w = σ_k² / (σ_k² + σ_g²), var = w σ_g². With
-// the defaults w is above 0.99: the gyro carries the heading, the kinematics carries a step
-// without a valid gyro (an invalid IMU frame) and a gyro step more than kMaxGyroDeviation (0.5 rad)
-// from it (implausible: the kinematic one alone).
+// independent estimates) with the gyro step's own variance σ_g²: θ = θ_k + w (θ_g − θ_k),
+// w = σ_k² / (σ_k² + σ_g²). The weight is the step's, not the heading's: the kinematic step
+// cannot undo the bias error the heading already carries (it knows nothing of the steps before),
+// and on an imperfect robot its slip is systematic (every turning step of a slipping robot turns
+// less than its joints say), so nothing averages it out. Before, the weight took the heading's
+// growth, which grows with the time walked: after 60 s of walking (the square course) w fell to
+// 0.92 and 8 % of every turning step's slip went into the heading (doc/odometry.md). The fused
+// rotation's contribution to the heading's variance is (1 − w)² σ_k² + w² var_g with var_g the
+// gyro's heading growth. With the defaults w is above 0.999: the gyro carries the heading, the
+// kinematics a step without a valid gyro (an invalid IMU frame) and a gyro step more than
+// kMaxGyroDeviation (0.5 rad) from it (implausible: the kinematic one alone).
 //
 // The translation of a step is the measured one (observer.measured_odometry); its error per step
 // is modelled as independent along and across: σ = kTranslationStdFloor + kTranslationStdPerStep
@@ -47,15 +56,18 @@ inline constexpr double kTranslationStdPerStep = 0.03;
 
 struct FusedRotation {
   double theta = 0.0;        ///< the step's rotation [rad]
-  double var = 0.0;          ///< its variance [rad²]
+  double var = 0.0;          ///< its contribution to the heading's variance [rad²]
   double gyro_weight = 0.0;  ///< w, 0 when the gyro was not taken [-]
 };
 
 /// Fuses the gyro's rotation of a step with the kinematic one (see above).
 /// @param kinematic, kinematic_var the kinematic estimate and its variance [rad], [rad²] (> 0)
-/// @param gyro, gyro_var the gyro's [rad], [rad²]; gyro_valid false: the kinematic one alone
+/// @param gyro, gyro_var the gyro's and the variance of its own error [rad], [rad²] (the weight);
+///   gyro_valid false: the kinematic one alone
+/// @param gyro_heading_var the growth of the heading's variance from the gyro's step, with the
+///   correlation with the steps before [rad²]; < 0: gyro_var (independent steps): var = w σ_g²
 FusedRotation FuseStepRotation(double kinematic, double kinematic_var, double gyro, double gyro_var,
-                               bool gyro_valid);
+                               bool gyro_valid, double gyro_heading_var = -1.0);
 
 /// The covariance of a step (x, y, θ in the frame it starts from) with its rotation's variance
 /// [m², rad²].

@@ -222,7 +222,13 @@ GTEST_TEST(GyroOdometryTest, StepVarianceFromTheBiasAndTheNoise) {
     EXPECT_TRUE(step.valid);
     EXPECT_NEAR(step.duration, T, 1e-12);
     EXPECT_NEAR(step.yaw, 0.1 * T, 1e-12);
-    if (k == 0) EXPECT_NEAR(step.var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    if (k == 0) {
+      EXPECT_NEAR(step.var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    }
+    // the step's own error (what the fusion weighs) is the same in every step; the heading's
+    // growth takes the correlation with the steps before: 2 t T bias_var more after t walked
+    EXPECT_NEAR(step.step_var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    EXPECT_NEAR(step.var - step.step_var, 1e-6 * 2.0 * (k * T) * T, 1e-15);
     total_var += step.var;
   }
   EXPECT_NEAR(total_var, 1e-6 * 100 * T * T + 2.5e-5 * kDt * 10 * T, 1e-12);

@@ -50,6 +50,36 @@ GTEST_TEST(OdometryModelTest, ASlippingStepIsTheGyros) {
   EXPECT_NEAR(f.theta, 0.085, 0.001);
 }
 
+// After a minute of walking on a bias learnt in a 1 s stand (bias_var (0.0008 rad/s)², the
+// standing rate's (0.005 rad/s)² noise, 12 ms cycles): a 0.25 s turning step whose sole slipped
+// by 0.1 rad (the joints say 0.4 rad, the gyro 0.3 rad). The step's own gyro error is
+// bias_var T² + rate_var dt T = (0.00034 rad)², the kinematic one (0.02 rad)²: w = 0.99971, and
+// 0.1 rad of slip moves the step by 0.03 mrad. Weighing the heading's growth instead,
+// bias_var ((t + T)² − t²) + rate_var dt T = (0.0044 rad)², the fusion took w = 0.954: 4.6 mrad
+// of every such step's slip went into the heading (main 318aef7; the square course's four turns
+// on the spot, after up to a minute of walking, ended up to 8.5 deg off on the slipping robots,
+// doc/odometry.md).
+GTEST_TEST(OdometryModelTest, TheWeightIsTheGyroStepsOwnErrorNotTheHeadingsGrowth) {
+  const double bias_var = 0.0008 * 0.0008, rate_var = 0.005 * 0.005, dt = 0.012, T = 0.25;
+  const double t = 60.0;
+  const double step_var = bias_var * T * T + rate_var * dt * T;
+  const double heading_var = bias_var * ((t + T) * (t + T) - t * t) + rate_var * dt * T;
+  const double vk = kSlipYawStd * kSlipYawStd;
+  const FusedRotation f = FuseStepRotation(0.4, vk, 0.3, step_var, true, heading_var);
+  EXPECT_NEAR(f.gyro_weight, vk / (vk + step_var), 1e-12);
+  EXPECT_GT(f.gyro_weight, 0.9997);
+  EXPECT_NEAR(f.theta, 0.3 + 0.1 * (1.0 - f.gyro_weight), 1e-12);
+  EXPECT_LT(f.theta - 0.3, 3e-5);
+  // its share of the heading's variance: (1 − w)² vk + w² heading_var
+  const double u = 1.0 - f.gyro_weight;
+  EXPECT_NEAR(f.var, u * u * vk + f.gyro_weight * f.gyro_weight * heading_var, 1e-15);
+  // the old weighing: w = vk / (vk + heading_var) = 0.954
+  const FusedRotation old = FuseStepRotation(0.4, vk, 0.3, heading_var, true);
+  EXPECT_NEAR(old.gyro_weight, vk / (vk + heading_var), 1e-12);
+  EXPECT_LT(old.gyro_weight, 0.96);
+  EXPECT_GT(old.theta - 0.3, 0.004);
+}
+
 GTEST_TEST(OdometryModelTest, StepCovarianceGrowsWithTheStep) {
   const Eigen::Matrix3d c = StepCovariance({0.05, -0.02, 0.1}, 1e-4);
   const double sx = kTranslationStdFloor + kTranslationStdPerStep * 0.05;
