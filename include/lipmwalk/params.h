@@ -197,6 +197,10 @@ struct ObserverParams {
   /// rotation 0.2 rad off the commanded one keeps the commanded rotation. Independent of
   /// observer.enabled: it moves no joint, only the odometry (and so the target mode's walk).
   bool gyro_odometry = true;
+  /// Beyond the paper (issue 13): walking straight in the speed mode (no turn asked for), the
+  /// gait holds the heading it began with, by the odometry's heading: the turn rate is this gain
+  /// times the heading's deviation (core/odometry/heading_hold.h; 0 = off) [1/s].
+  double heading_hold_gain = 0.5;
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -374,6 +378,7 @@ void VisitParams(P& p, Visitor&& visit) {
         "rad s/rad");
   visit("observer.measured_odometry", ob.measured_odometry, ParamRange{0, 1}, "-");
   visit("observer.gyro_odometry", ob.gyro_odometry, ParamRange{0, 1}, "-");
+  visit("observer.heading_hold_gain", ob.heading_hold_gain, ParamRange{0.0, 5.0}, "1/s");
 
   auto& re = p.reaction;
   visit("reaction.step", re.step, ParamRange{0, 1}, "-");

@@ -7,11 +7,19 @@
 // 0.008 m and 0.042 rad from it): the gyro's vertical component integrated 3.6 % less than the
 // turn (core/observer/gyro_odometry.h) and the last turning steps took half of what remained
 // (core/planner/target_walk.h).
+//
+// The heading hold (core/odometry/heading_hold.h): population robot random:2 (DrawRandomVariation
+// seed 2, spread 1), whose gait turns by itself, walks straight at 0.2 m/s. On main 318aef7 its
+// true heading turned at −4.46 deg/s (lipmwalk-eval --odometry, seed 1, 2 ms step); with the hold
+// the rate is that of the odometry's heading error, the gyro bias estimate's (0.05 deg/s, 1σ).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
+#include "sim/robot_variation.h"
 #include "sim/runner.h"
 #include "sim/scenario.h"
 
@@ -53,6 +61,61 @@ GTEST_TEST(OdometrySimTest, TwoTurnsOnTheSpotKeepTheHeading) {
   const double error = WrapAngle(r.odometry_final_pose.theta - r.gt_final_pose.theta);
   EXPECT_LT(std::abs(error), 3.0 * kPi / 180.0)
       << "odometry " << r.odometry_final_pose.theta << ", true " << r.gt_final_pose.theta;
+}
+
+// The true heading's rate [deg/s] walking straight at 0.2 m/s on random:2 (least squares from
+// 8 s to 16 s after the request: the hold's transient, a 2 s time constant, has decayed to
+// exp(−4) of the drift).
+double StraightWalkHeadingRate(double heading_hold_gain, bool* fell) {
+  const std::string yaml =
+      "robot: nao_v6\nduration_s: 17\nseed: 1\nnoise: default\nclosed_loop: true\n"
+      "params: {observer: {heading_hold_gain: " +
+      std::to_string(heading_hold_gain) +
+      "}}\ncommands:\n  - {t: 0.0, mode: stand}\n"
+      "  - {t: 1.0, mode: speed, vx: 0.2, vy: 0.0, vtheta: 0.0}\n";
+  Scenario s = ParseScenario(yaml, "odometry_sim_test.yaml");
+  s.variation = DrawRandomVariation(2, 1.0);
+  RunOptions o;
+  o.write_files = false;
+  o.write_timing = false;
+  std::vector<double> t, yaw;
+  double last = 0.0, unwrapped = 0.0;
+  bool first = true;
+  o.on_cycle = [&](const CycleRecord& c) {
+    if (first) last = unwrapped = c.X_0T.theta;
+    first = false;
+    unwrapped += WrapAngle(c.X_0T.theta - last);
+    last = c.X_0T.theta;
+    if (c.t >= 9.0) {
+      t.push_back(c.t);
+      yaw.push_back(unwrapped);
+    }
+  };
+  const RunResult r = RunScenario(s, o);
+  *fell = r.fell;
+  double mt = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    mt += t[i] / t.size();
+    my += yaw[i] / t.size();
+  }
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    num += (t[i] - mt) * (yaw[i] - my);
+    den += (t[i] - mt) * (t[i] - mt);
+  }
+  return num / den * 180.0 / kPi;
+}
+
+GTEST_TEST(OdometrySimTest, HeadingHoldWalksStraightOnARobotThatTurns) {
+  bool fell = false;
+  const double held = StraightWalkHeadingRate(0.5, &fell);
+  ASSERT_FALSE(fell);
+  EXPECT_LT(std::abs(held), 0.2) << "deg/s";  // issue 13's target
+  // the same robot without the hold turns (the fixture is a drifting robot)
+  const double free = StraightWalkHeadingRate(0.0, &fell);
+  ASSERT_FALSE(fell);
+  EXPECT_GT(std::abs(free), 2.0) << "deg/s";
+  std::printf("true heading rate: %.3f deg/s held, %.3f deg/s without the hold\n", held, free);
 }
 
 }  // namespace

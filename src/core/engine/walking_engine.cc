@@ -21,8 +21,9 @@
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
-#include "core/odometry/odometry_model.h"
 #include "core/observer/slow_loop.h"
+#include "core/odometry/heading_hold.h"
+#include "core/odometry/odometry_model.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
 #include "core/pendulum/support_change_timing.h"
@@ -130,6 +131,7 @@ struct WalkingEngine::Impl {
     filter = {observer::MakeAxisFilter(0.001, 0.01), observer::MakeAxisFilter(0.001, 0.01)};
     orientation = observer::OrientationState{};
     gyro_yaw = observer::GyroYawState{};
+    heading_hold = odometry::HeadingHoldState{};
     cov_WQ = Eigen::Matrix3d::Zero();
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
@@ -582,6 +584,10 @@ struct WalkingEngine::Impl {
 
     // the request, latched in the odometry frame
     planner::LatchRequest(request_in_force, RobotFrame(), &request);
+    // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h)
+    request.speed.theta = odometry::HeadingHoldTurn(
+        params.observer.heading_hold_gain, request.mode == WalkRequest::Mode::kSpeed,
+        walk_state != WalkState::kStanding, request.speed, RobotFrame().theta, &heading_hold);
 
     // advance the in-sync phase; hand over at the support change
     if (walk_state == WalkState::kStanding) {
@@ -967,6 +973,7 @@ struct WalkingEngine::Impl {
   std::array<observer::AxisFilter, 2> filter;
   observer::OrientationState orientation;
   observer::GyroYawState gyro_yaw;
+  odometry::HeadingHoldState heading_hold;           // the speed mode's heading hold
   Eigen::Matrix3d cov_WQ = Eigen::Matrix3d::Zero();  // covariance of X_WQ [m², m rad, rad²]
   JointArray initial_q{};
   JointArray last_q{};

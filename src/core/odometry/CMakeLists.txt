@@ -1,1 +1,1 @@
-target_sources(lipmwalk PRIVATE odometry_model.cc)
+target_sources(lipmwalk PRIVATE odometry_model.cc heading_hold.cc)
