@@ -38,7 +38,8 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
   const double rate = CalcHeadingRate(gyroscope, roll, pitch);
   if (motion == GyroMotion::kStanding) {
     state->still_time += dt;
-    const bool settled = state->still_time >= params.settle_time;
+    // before the first walk there is no walk's tail to wait for
+    const bool settled = !state->walked || state->still_time >= params.settle_time;
     const bool still = std::abs(rate - state->bias) <= params.max_still_rate;
     if (settled && still) {
       const int window =
@@ -60,6 +61,7 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
     return (rate - state->bias) * dt;  // the walk's tail, or the robot being turned
   }
   state->still_time = 0.0;
+  state->walked = true;
   if (motion != GyroMotion::kWalkingInPlace) state->step_in_place = false;
   state->step_yaw += (rate - state->bias) * dt;
   state->step_raw += rate * dt;

@@ -17,7 +17,10 @@
 // integrated 0.11 rad (3.6 %) less than the true turn (doc/odometry.md).
 //
 // The gyro's bias about the heading is estimated (a) while the robot stands still: a running mean
-// over at most `stand_time_constant`, once the walk has settled (`settle_time` after the stop)
+// over at most `stand_time_constant`, once the walk has settled (`settle_time` after the stop;
+// before the first walk from the first frame: there is no walk's tail to wait for, and the
+// courses' 1 s stand gives 83 frames instead of 42, the estimate's error 0.00055 instead of
+// 0.00077 rad/s, 1.9 instead of 2.6 deg over a minute of walking, 1σ)
 // and only from frames within `max_still_rate` of the estimate (a robot being turned is not a
 // bias), and (b) while it walks in place (every commanded step zero): at each support change the
 // phase's mean rate enters a running mean over `walk_time_constant` (the torso does not turn
@@ -77,6 +80,7 @@ struct GyroYawState {
   bool step_valid = false;    ///< every frame since the last step was valid
   bool step_in_place = true;  ///< every frame since the last step walked in place
   double still_time = 0.0;    ///< time standing since the walk stopped [s]
+  bool walked = false;        ///< a walk began since construction (settle_time applies)
   int in_place_steps = 0;     ///< consecutive steps walked in place, the last one included
   /// Time walked on the bias estimate's current error (shrunk as the estimate learns) [s]
   double bias_walk_time = 0.0;

@@ -103,10 +103,11 @@ GTEST_TEST(GyroOdometryTest, IntegratesAConingTurnToTheAnalyticHeading) {
   EXPECT_NEAR(truth - vertical, a * b * w * 10.0 / 2.0, 0.02);
 }
 
-// Standing 1 s with a bias of 0.005 rad/s and 0.005 rad/s white noise (the simulator's defaults):
-// the first settle_time (0.5 s) is not used; the mean of the other 42 frames is within
-// 4 sigma/sqrt(42) of the bias, its variance is noise²/42, and a following still "walk" turns by
-// no more than that error times its duration.
+// Standing 1 s with a bias of 0.005 rad/s and 0.005 rad/s white noise (the simulator's defaults),
+// before any walk: every frame is used (no walk's tail to wait for); the mean of the 83 frames is
+// within 4 sigma/sqrt(83) of the bias, its variance is noise²/83, and a following still "walk"
+// turns by no more than that error times its duration. (On main 318aef7 the first settle_time,
+// 0.5 s, was not used: 42 frames.)
 GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileStanding) {
   const double bias = 0.005, noise = 0.005, roll = 0.05, pitch = -0.1;
   std::mt19937 rng(3);
@@ -122,8 +123,8 @@ GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileStanding) {
   for (int i = 0; i < stand; ++i) {
     UpdateGyroYaw(frame(), roll, pitch, kDt, true, GyroMotion::kStanding, p, &s);
   }
-  const int used = stand - static_cast<int>(std::ceil(p.settle_time / kDt - 1e-9)) + 1;
-  EXPECT_NEAR(s.bias_samples, used, 1);
+  const int used = stand;
+  EXPECT_EQ(s.bias_samples, used);
   // the heading rate's noise: the gyro's z noise over cos(pitch) plus a share of y
   const double rate_noise = noise / std::cos(pitch);
   const double tolerance = 4.0 * rate_noise / std::sqrt(static_cast<double>(used));
@@ -147,6 +148,9 @@ GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileStanding) {
 GTEST_TEST(GyroOdometryTest, StandingRotationIsMotionNotBias) {
   GyroYawState s;
   const GyroBiasParams p = Bias();
+  StartGyroStep(&s);  // after a walk
+  UpdateGyroYaw({0, 0, 0.0}, 0, 0, kDt, true, GyroMotion::kWalking, p, &s);
+  TakeGyroStep(kDt, p, &s);
   double turned = 0.0;
   const int settle = static_cast<int>(std::lround(p.settle_time / kDt));
   for (int i = 0; i < settle - 1; ++i) {
@@ -165,6 +169,23 @@ GTEST_TEST(GyroOdometryTest, StandingRotationIsMotionNotBias) {
   }
   EXPECT_NEAR(turned, (0.5 - 0.001) * 100 * kDt, 1e-12);
   EXPECT_NEAR(s.bias, 0.001, 1e-12);
+}
+
+// Before the first walk the stand learns from its first frame; after a walk only once it has
+// stood settle_time (the walk's last turn arrives after it stopped; a slipping robot's soles still
+// creep at 0.002 rad/s 0.5 s after a turn on the spot, simulated weak_knees).
+GTEST_TEST(GyroOdometryTest, BeforeTheFirstWalkTheStandLearnsFromItsFirstFrame) {
+  const GyroBiasParams p = Bias();
+  GyroYawState s;
+  EXPECT_EQ(UpdateGyroYaw({0, 0, 0.002}, 0, 0, kDt, true, GyroMotion::kStanding, p, &s), 0.0);
+  EXPECT_EQ(s.bias_samples, 1);
+  EXPECT_NEAR(s.bias, 0.002, 1e-15);
+  StartGyroStep(&s);
+  UpdateGyroYaw({0, 0, 0.002}, 0, 0, kDt, true, GyroMotion::kWalking, p, &s);
+  TakeGyroStep(kDt, p, &s);
+  EXPECT_NEAR(UpdateGyroYaw({0, 0, 0.004}, 0, 0, kDt, true, GyroMotion::kStanding, p, &s),
+              0.002 * kDt, 1e-15);
+  EXPECT_EQ(s.bias_samples, 1);
 }
 
 // Walking in place (no stand before: the bias estimate starts at 0) the phase means learn the
