@@ -3,7 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <string>
+
+#include "sim/controller_factory.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
 
 namespace lipmwalk::eval {
 namespace {
@@ -151,6 +157,48 @@ GTEST_TEST(OdometryCoursesTest, OutputsNameTheirKeys) {
   const std::string svg = FormatCoursePathsSvg(r);
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
+}
+
+// The square course (odometry_courses.h) on the miscalibrated robot with exact sensors (noise
+// base none, the encoders' quantisation alone): the odometry's heading is the gyro's, and what is
+// left is how it is integrated. This robot's asymmetric gait sways in roll and pitch in phase;
+// with the simulator's cycle-mean gyro taken at the cycle's end tilt the heading rate rectified
+// dt/2 <roll rate x pitch rate>, about 0.0007 rad/s: on main 318aef7 the odometry ended 3.27 deg
+// off the true heading (the nominal robot 0.70 deg). At the cycle's mid tilt
+// (gyro_odometry_test ACycleMeanGyroIsTakenAtTheCyclesMidTilt) 1.36 deg (0.2 deg of it the soles'
+// creep in the stand after the course, learnt as bias). The bound, 2 deg, leaves the rest of
+// issue 13's 3 deg to the gyro bias estimate of a noisy gyro. Simulated, 2 ms step.
+GTEST_TEST(OdometryCoursesTest, SquareWithAnExactGyroKeepsTheGyrosHeading) {
+  const std::string yaml =
+      "robot: nao_v6\nduration_s: 110\nseed: 1\nnoise: {base: none, quantize_joints: true}\n"
+      "closed_loop: true\nrobot_variation: {profile: miscalibrated}\n"
+      "commands:\n  - {t: 0.0, mode: stand}\n";
+  const sim::Scenario scenario = sim::ParseScenario(yaml, "square_exact_gyro.yaml");
+  std::vector<CourseLeg> legs;
+  for (const CourseSpec& c : OdometryCourses()) {
+    if (c.name == "square") legs = c.legs;
+  }
+  ASSERT_EQ(legs.size(), 8u);
+  CourseController* course = nullptr;
+  sim::RunOptions o;
+  o.write_files = false;
+  o.write_timing = false;
+  o.make_controller = [&](const sim::Scenario& s, const sim::Simulator& simulator) {
+    sim::ControllerSetup setup = sim::MakeController(s, simulator);
+    auto c = std::make_unique<CourseController>(std::move(setup.controller), legs, kCourseStandS,
+                                                s.cycle_s);
+    course = c.get();
+    setup.controller = std::move(c);
+    return setup;
+  };
+  const sim::RunResult r = sim::RunScenario(scenario, o);
+  ASSERT_FALSE(r.fell);
+  ASSERT_TRUE(course != nullptr && course->done());
+  const double error_deg =
+      std::abs(WrapAngle(r.odometry_final_pose.theta - r.gt_final_pose.theta)) * 180.0 / kPi;
+  std::printf("square, miscalibrated, exact sensors: odometry heading %.2f deg off the true one\n",
+              error_deg);
+  EXPECT_LT(error_deg, 2.0);
 }
 
 }  // namespace

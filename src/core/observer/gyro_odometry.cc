@@ -33,9 +33,17 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
   Initialize(state);
   if (!valid) {
     state->step_valid = false;
+    state->has_last_tilt = false;
     return 0.0;
   }
-  const double rate = CalcHeadingRate(gyroscope, roll, pitch);
+  // the gyro's rate is the mean over the cycle, the tilt is the cycle's end: the rate is taken
+  // at the mid tilt (the mean of the last frame's and this one's)
+  const double mid_roll = state->has_last_tilt ? 0.5 * (roll + state->last_roll) : roll;
+  const double mid_pitch = state->has_last_tilt ? 0.5 * (pitch + state->last_pitch) : pitch;
+  state->last_roll = roll;
+  state->last_pitch = pitch;
+  state->has_last_tilt = true;
+  const double rate = CalcHeadingRate(gyroscope, mid_roll, mid_pitch);
   if (motion == GyroMotion::kStanding) {
     state->still_time += dt;
     // before the first walk there is no walk's tail to wait for

@@ -85,6 +85,9 @@ struct GyroYawState {
   /// Time walked on the bias estimate's current error (shrunk as the estimate learns) [s]
   double bias_walk_time = 0.0;
   bool initialized = false;  ///< bias_var holds the prior
+  /// The tilt of the last valid frame (the rate over a cycle is taken at the cycle's mid tilt)
+  double last_roll = 0.0, last_pitch = 0.0;
+  bool has_last_tilt = false;
 };
 
 /// Walking in place, the bias is learnt from this many consecutive steps in place on [-].

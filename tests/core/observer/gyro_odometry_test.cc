@@ -44,6 +44,51 @@ GyroBiasParams Bias(double stand_tau = 5.0) {
   return p;
 }
 
+// The simulator's gyro is the mean rate over the cycle and its tilt the cycle's end
+// (src/sim/simulator.cc): an asymmetric gait whose roll and pitch sway in phase at the same
+// frequency (roll 0.08 sin(2π t), pitch 0.05 + 0.06 sin(2π t + 0.3), the heading 0.1 sin(π t): no
+// net turn) rectifies the end tilt's error, (sin φ_end − sin φ_mid) ω_y ≈ dt/2 φ̇ θ̇: dt/2 ⟨φ̇ θ̇⟩ =
+// 0.006 · 0.0905 = 5.4e-4 rad/s (about
+// what the simulated miscalibrated robot's odometry drifted with exact sensors, 0.0007 rad/s);
+// the mid tilt (the mean of the last frame's and this one's) leaves an error of order dt².
+GTEST_TEST(GyroOdometryTest, ACycleMeanGyroIsTakenAtTheCyclesMidTilt) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double a = 0.08, b = 0.06, w = 2.0 * kPi, phase = 0.3;
+  auto angles = [&](double t, double* roll, double* pitch, double* yaw) {
+    *roll = a * std::sin(w * t);
+    *pitch = 0.05 + b * std::sin(w * t + phase);
+    *yaw = 0.1 * std::sin(kPi * t);
+  };
+  auto body_rates = [&](double t) {
+    double roll, pitch, yaw;
+    angles(t, &roll, &pitch, &yaw);
+    const double droll = a * w * std::cos(w * t), dpitch = b * w * std::cos(w * t + phase);
+    const double dpsi = 0.1 * kPi * std::cos(kPi * t);
+    const double sr = std::sin(roll), cr = std::cos(roll), sp = std::sin(pitch),
+                 cp = std::cos(pitch);
+    return Eigen::Vector3d(droll - dpsi * sp, dpitch * cr + dpsi * cp * sr,
+                           -dpitch * sr + dpsi * cp * cr);
+  };
+  const int n = static_cast<int>(std::lround(10.0 / kDt));
+  GyroYawState s;
+  StartGyroStep(&s);
+  double end_tilt = 0.0;
+  for (int i = 1; i <= n; ++i) {
+    // the mean of the body rates over the cycle (a fine midpoint rule)
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 24; ++k) mean += body_rates((i - 1 + (k + 0.5) / 24.0) * kDt) / 24.0;
+    double roll, pitch, yaw;
+    angles(i * kDt, &roll, &pitch, &yaw);
+    const std::array<double, 3> gyro{mean.x(), mean.y(), mean.z()};
+    UpdateGyroYaw(gyro, roll, pitch, kDt, true, GyroMotion::kWalking, Bias(), &s);
+    end_tilt += CalcHeadingRate(gyro, roll, pitch) * kDt;
+  }
+  const double truth = 0.1 * std::sin(kPi * n * kDt);
+  const double rectified = 0.5 * kDt * 0.5 * a * w * b * w * std::cos(phase) * n * kDt;
+  EXPECT_NEAR(end_tilt - truth, rectified, 0.2 * std::abs(rectified));
+  EXPECT_NEAR(s.step_yaw, truth, 0.05 * std::abs(rectified));
+}
+
 // A 1 rad/s turn for 6 s with the torso tilted (roll 0.2, pitch 0.4): the integral over the steps
 // is 6 rad; the torso's own z axis would see only cos(0.2) cos(0.4) = 0.903 of it.
 GTEST_TEST(GyroOdometryTest, IntegratesATiltedTurnAboutTheVertical) {
