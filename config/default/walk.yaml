@@ -91,7 +91,7 @@ observer:                        # paper section 3: CoM observer and pendulum co
   gyro_ankle_roll_gain: 0.0      # [rad s/rad] torso roll rate fed into the ankle roll
   measured_odometry: true        # beyond the paper: odometry takes the step between the soles measured at each support change (false = the commanded steps)
   gyro_odometry: true            # beyond the paper: each step's rotation is the gyro's about the vertical (bias estimated standing; also in open loop; false = the commanded rotation)
-  heading_hold_gain: 0.5         # [1/s] beyond the paper (issue 13): walking straight in the speed mode, the turn rate is this gain times the odometry heading's deviation from the heading the straight walk began with (core/odometry/heading_hold.h; 0 = off)
+  heading_hold_gain: 0.5         # [1/s] beyond the paper (issue 13): walking straight in the speed mode, the turn rate is this gain times the odometry heading's deviation from the heading the straight walk began with (core/odometry/heading_hold.h; 0 = off; closed loop only)
 
 reaction:                        # beyond the paper: the fast loop against pushes (doc/engine.md "The fast loop"); part of the closed loop (off with observer.enabled false)
   step: false                    # off by default (the weak_knees profile falls walking backward-left with it, doc/balance.md); the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it

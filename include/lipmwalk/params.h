@@ -199,7 +199,8 @@ struct ObserverParams {
   bool gyro_odometry = true;
   /// Beyond the paper (issue 13): walking straight in the speed mode (no turn asked for), the
   /// gait holds the heading it began with, by the odometry's heading: the turn rate is this gain
-  /// times the heading's deviation (core/odometry/heading_hold.h; 0 = off) [1/s].
+  /// times the heading's deviation (core/odometry/heading_hold.h; 0 = off; closed loop only:
+  /// observer.enabled false is the model alone) [1/s].
   double heading_hold_gain = 0.5;
 };
 

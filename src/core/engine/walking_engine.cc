@@ -584,10 +584,12 @@ struct WalkingEngine::Impl {
 
     // the request, latched in the odometry frame
     planner::LatchRequest(request_in_force, RobotFrame(), &request);
-    // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h)
+    // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h;
+    // closed loop only: open loop is the model alone, no gyro feedback)
     request.speed.theta = odometry::HeadingHoldTurn(
-        params.observer.heading_hold_gain, request.mode == WalkRequest::Mode::kSpeed,
-        walk_state != WalkState::kStanding, request.speed, RobotFrame().theta, &heading_hold);
+        params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
+        request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
+        request.speed, RobotFrame().theta, &heading_hold);
 
     // advance the in-sync phase; hand over at the support change
     if (walk_state == WalkState::kStanding) {

@@ -19,7 +19,9 @@
 // some translation (walking in place is left alone: the gyro's bias is learnt from steps in
 // place, which a correcting turn would spoil); it latches ψ_hold when it begins, and forgets it
 // when the request turns, stops, changes mode or the robot stands. Targets and step lists close
-// their own loop on the odometry (target_walk.h) and are not touched.
+// their own loop on the odometry (target_walk.h) and are not touched. The engine holds only in
+// the closed loop (observer.enabled; open loop is the model alone, no gyro feedback: the seed of
+// the gyro's noise must not change an open-loop walk, tests/sim/walk_scenarios_test).
 #pragma once
 
 #include "lipmwalk/types.h"
