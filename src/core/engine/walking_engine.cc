@@ -21,8 +21,9 @@
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
-#include "core/odometry/odometry_model.h"
 #include "core/observer/slow_loop.h"
+#include "core/odometry/heading_hold.h"
+#include "core/odometry/odometry_model.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
 #include "core/pendulum/support_change_timing.h"
@@ -130,6 +131,7 @@ struct WalkingEngine::Impl {
     filter = {observer::MakeAxisFilter(0.001, 0.01), observer::MakeAxisFilter(0.001, 0.01)};
     orientation = observer::OrientationState{};
     gyro_yaw = observer::GyroYawState{};
+    heading_hold = odometry::HeadingHoldState{};
     cov_WQ = Eigen::Matrix3d::Zero();
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
@@ -270,7 +272,7 @@ struct WalkingEngine::Impl {
           observer::TakeGyroStep(params.cycle_time, kGyroBias, &gyro_yaw);
       fused = odometry::FuseStepRotation(kinematic_theta, slip_var,
                                          WrapAngle(commanded.theta - TorsoTurn(slot) + gyro.yaw),
-                                         gyro.var, gyro.valid);
+                                         gyro.step_var, gyro.valid, gyro.var);
     }
     step.theta = fused.theta;
     cov_WQ = odometry::PropagateCovariance(X_WQ, cov_WQ, step,
@@ -583,6 +585,12 @@ struct WalkingEngine::Impl {
 
     // the request, latched in the odometry frame
     planner::LatchRequest(request_in_force, RobotFrame(), &request);
+    // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h;
+    // closed loop only: open loop is the model alone, no gyro feedback)
+    request.speed.theta = odometry::HeadingHoldTurn(
+        params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
+        request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
+        request.speed, RobotFrame().theta, &heading_hold);
 
     // beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation
     const bool push_hold = engine::UpdatePushGate(
@@ -973,6 +981,7 @@ struct WalkingEngine::Impl {
   std::array<observer::AxisFilter, 2> filter;
   observer::OrientationState orientation;
   observer::GyroYawState gyro_yaw;
+  odometry::HeadingHoldState heading_hold;           // the speed mode's heading hold
   Eigen::Matrix3d cov_WQ = Eigen::Matrix3d::Zero();  // covariance of X_WQ [m², m rad, rad²]
   JointArray initial_q{};
   JointArray last_q{};

@@ -33,12 +33,21 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
   Initialize(state);
   if (!valid) {
     state->step_valid = false;
+    state->has_last_tilt = false;
     return 0.0;
   }
-  const double rate = CalcHeadingRate(gyroscope, roll, pitch);
+  // the gyro's rate is the mean over the cycle, the tilt is the cycle's end: the rate is taken
+  // at the mid tilt (the mean of the last frame's and this one's)
+  const double mid_roll = state->has_last_tilt ? 0.5 * (roll + state->last_roll) : roll;
+  const double mid_pitch = state->has_last_tilt ? 0.5 * (pitch + state->last_pitch) : pitch;
+  state->last_roll = roll;
+  state->last_pitch = pitch;
+  state->has_last_tilt = true;
+  const double rate = CalcHeadingRate(gyroscope, mid_roll, mid_pitch);
   if (motion == GyroMotion::kStanding) {
     state->still_time += dt;
-    const bool settled = state->still_time >= params.settle_time;
+    // before the first walk there is no walk's tail to wait for
+    const bool settled = !state->walked || state->still_time >= params.settle_time;
     const bool still = std::abs(rate - state->bias) <= params.max_still_rate;
     if (settled && still) {
       const int window =
@@ -60,6 +69,7 @@ double UpdateGyroYaw(const std::array<double, 3>& gyroscope, double roll, double
     return (rate - state->bias) * dt;  // the walk's tail, or the robot being turned
   }
   state->still_time = 0.0;
+  state->walked = true;
   if (motion != GyroMotion::kWalkingInPlace) state->step_in_place = false;
   state->step_yaw += (rate - state->bias) * dt;
   state->step_raw += rate * dt;
@@ -85,6 +95,7 @@ GyroStep TakeGyroStep(double dt, const GyroBiasParams& params, GyroYawState* sta
   const double T = state->step_time;
   const double t = state->bias_walk_time;
   step.var = state->bias_var * ((t + T) * (t + T) - t * t) + state->rate_var * dt * T;
+  step.step_var = state->bias_var * T * T + state->rate_var * dt * T;
   state->bias_walk_time += T;
   state->in_place_steps = step.valid && state->step_in_place ? state->in_place_steps + 1 : 0;
   const double mean = T > 0.0 ? state->step_raw / T : 0.0;

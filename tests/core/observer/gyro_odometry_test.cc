@@ -44,6 +44,51 @@ GyroBiasParams Bias(double stand_tau = 5.0) {
   return p;
 }
 
+// The simulator's gyro is the mean rate over the cycle and its tilt the cycle's end
+// (src/sim/simulator.cc): an asymmetric gait whose roll and pitch sway in phase at the same
+// frequency (roll 0.08 sin(2π t), pitch 0.05 + 0.06 sin(2π t + 0.3), the heading 0.1 sin(π t): no
+// net turn) rectifies the end tilt's error, (sin φ_end − sin φ_mid) ω_y ≈ dt/2 φ̇ θ̇: dt/2 ⟨φ̇ θ̇⟩ =
+// 0.006 · 0.0905 = 5.4e-4 rad/s (about
+// what the simulated miscalibrated robot's odometry drifted with exact sensors, 0.0007 rad/s);
+// the mid tilt (the mean of the last frame's and this one's) leaves an error of order dt².
+GTEST_TEST(GyroOdometryTest, ACycleMeanGyroIsTakenAtTheCyclesMidTilt) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double a = 0.08, b = 0.06, w = 2.0 * kPi, phase = 0.3;
+  auto angles = [&](double t, double* roll, double* pitch, double* yaw) {
+    *roll = a * std::sin(w * t);
+    *pitch = 0.05 + b * std::sin(w * t + phase);
+    *yaw = 0.1 * std::sin(kPi * t);
+  };
+  auto body_rates = [&](double t) {
+    double roll, pitch, yaw;
+    angles(t, &roll, &pitch, &yaw);
+    const double droll = a * w * std::cos(w * t), dpitch = b * w * std::cos(w * t + phase);
+    const double dpsi = 0.1 * kPi * std::cos(kPi * t);
+    const double sr = std::sin(roll), cr = std::cos(roll), sp = std::sin(pitch),
+                 cp = std::cos(pitch);
+    return Eigen::Vector3d(droll - dpsi * sp, dpitch * cr + dpsi * cp * sr,
+                           -dpitch * sr + dpsi * cp * cr);
+  };
+  const int n = static_cast<int>(std::lround(10.0 / kDt));
+  GyroYawState s;
+  StartGyroStep(&s);
+  double end_tilt = 0.0;
+  for (int i = 1; i <= n; ++i) {
+    // the mean of the body rates over the cycle (a fine midpoint rule)
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 24; ++k) mean += body_rates((i - 1 + (k + 0.5) / 24.0) * kDt) / 24.0;
+    double roll, pitch, yaw;
+    angles(i * kDt, &roll, &pitch, &yaw);
+    const std::array<double, 3> gyro{mean.x(), mean.y(), mean.z()};
+    UpdateGyroYaw(gyro, roll, pitch, kDt, true, GyroMotion::kWalking, Bias(), &s);
+    end_tilt += CalcHeadingRate(gyro, roll, pitch) * kDt;
+  }
+  const double truth = 0.1 * std::sin(kPi * n * kDt);
+  const double rectified = 0.5 * kDt * 0.5 * a * w * b * w * std::cos(phase) * n * kDt;
+  EXPECT_NEAR(end_tilt - truth, rectified, 0.2 * std::abs(rectified));
+  EXPECT_NEAR(s.step_yaw, truth, 0.05 * std::abs(rectified));
+}
+
 // A 1 rad/s turn for 6 s with the torso tilted (roll 0.2, pitch 0.4): the integral over the steps
 // is 6 rad; the torso's own z axis would see only cos(0.2) cos(0.4) = 0.903 of it.
 GTEST_TEST(GyroOdometryTest, IntegratesATiltedTurnAboutTheVertical) {
@@ -103,10 +148,11 @@ GTEST_TEST(GyroOdometryTest, IntegratesAConingTurnToTheAnalyticHeading) {
   EXPECT_NEAR(truth - vertical, a * b * w * 10.0 / 2.0, 0.02);
 }
 
-// Standing 1 s with a bias of 0.005 rad/s and 0.005 rad/s white noise (the simulator's defaults):
-// the first settle_time (0.5 s) is not used; the mean of the other 42 frames is within
-// 4 sigma/sqrt(42) of the bias, its variance is noise²/42, and a following still "walk" turns by
-// no more than that error times its duration.
+// Standing 1 s with a bias of 0.005 rad/s and 0.005 rad/s white noise (the simulator's defaults),
+// before any walk: every frame is used (no walk's tail to wait for); the mean of the 83 frames is
+// within 4 sigma/sqrt(83) of the bias, its variance is noise²/83, and a following still "walk"
+// turns by no more than that error times its duration. (On main 318aef7 the first settle_time,
+// 0.5 s, was not used: 42 frames.)
 GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileStanding) {
   const double bias = 0.005, noise = 0.005, roll = 0.05, pitch = -0.1;
   std::mt19937 rng(3);
@@ -122,8 +168,8 @@ GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileStanding) {
   for (int i = 0; i < stand; ++i) {
     UpdateGyroYaw(frame(), roll, pitch, kDt, true, GyroMotion::kStanding, p, &s);
   }
-  const int used = stand - static_cast<int>(std::ceil(p.settle_time / kDt - 1e-9)) + 1;
-  EXPECT_NEAR(s.bias_samples, used, 1);
+  const int used = stand;
+  EXPECT_EQ(s.bias_samples, used);
   // the heading rate's noise: the gyro's z noise over cos(pitch) plus a share of y
   const double rate_noise = noise / std::cos(pitch);
   const double tolerance = 4.0 * rate_noise / std::sqrt(static_cast<double>(used));
@@ -147,6 +193,9 @@ GTEST_TEST(GyroOdometryTest, EstimatesTheBiasWhileStanding) {
 GTEST_TEST(GyroOdometryTest, StandingRotationIsMotionNotBias) {
   GyroYawState s;
   const GyroBiasParams p = Bias();
+  StartGyroStep(&s);  // after a walk
+  UpdateGyroYaw({0, 0, 0.0}, 0, 0, kDt, true, GyroMotion::kWalking, p, &s);
+  TakeGyroStep(kDt, p, &s);
   double turned = 0.0;
   const int settle = static_cast<int>(std::lround(p.settle_time / kDt));
   for (int i = 0; i < settle - 1; ++i) {
@@ -165,6 +214,23 @@ GTEST_TEST(GyroOdometryTest, StandingRotationIsMotionNotBias) {
   }
   EXPECT_NEAR(turned, (0.5 - 0.001) * 100 * kDt, 1e-12);
   EXPECT_NEAR(s.bias, 0.001, 1e-12);
+}
+
+// Before the first walk the stand learns from its first frame; after a walk only once it has
+// stood settle_time (the walk's last turn arrives after it stopped; a slipping robot's soles still
+// creep at 0.002 rad/s 0.5 s after a turn on the spot, simulated weak_knees).
+GTEST_TEST(GyroOdometryTest, BeforeTheFirstWalkTheStandLearnsFromItsFirstFrame) {
+  const GyroBiasParams p = Bias();
+  GyroYawState s;
+  EXPECT_EQ(UpdateGyroYaw({0, 0, 0.002}, 0, 0, kDt, true, GyroMotion::kStanding, p, &s), 0.0);
+  EXPECT_EQ(s.bias_samples, 1);
+  EXPECT_NEAR(s.bias, 0.002, 1e-15);
+  StartGyroStep(&s);
+  UpdateGyroYaw({0, 0, 0.002}, 0, 0, kDt, true, GyroMotion::kWalking, p, &s);
+  TakeGyroStep(kDt, p, &s);
+  EXPECT_NEAR(UpdateGyroYaw({0, 0, 0.004}, 0, 0, kDt, true, GyroMotion::kStanding, p, &s),
+              0.002 * kDt, 1e-15);
+  EXPECT_EQ(s.bias_samples, 1);
 }
 
 // Walking in place (no stand before: the bias estimate starts at 0) the phase means learn the
@@ -222,7 +288,13 @@ GTEST_TEST(GyroOdometryTest, StepVarianceFromTheBiasAndTheNoise) {
     EXPECT_TRUE(step.valid);
     EXPECT_NEAR(step.duration, T, 1e-12);
     EXPECT_NEAR(step.yaw, 0.1 * T, 1e-12);
-    if (k == 0) EXPECT_NEAR(step.var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    if (k == 0) {
+      EXPECT_NEAR(step.var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    }
+    // the step's own error (what the fusion weighs) is the same in every step; the heading's
+    // growth takes the correlation with the steps before: 2 t T bias_var more after t walked
+    EXPECT_NEAR(step.step_var, 1e-6 * T * T + 2.5e-5 * kDt * T, 1e-15);
+    EXPECT_NEAR(step.var - step.step_var, 1e-6 * 2.0 * (k * T) * T, 1e-15);
     total_var += step.var;
   }
   EXPECT_NEAR(total_var, 1e-6 * 100 * T * T + 2.5e-5 * kDt * 10 * T, 1e-12);
