@@ -420,7 +420,9 @@ SoakGameResult RunSoakTimeline(const PopulationRobot& robot, const SoakTimeline&
     ro.write_files = false;
     std::deque<Sample> ring;
     std::uint32_t planning_failures = 0;
-    const std::size_t ring_max = static_cast<std::size_t>(1.5 / scenario.cycle_s) + 2;
+    // the state 0.5 s before the fall and the speed over 0.5 s before that; a push up to 2 s
+    // before the fall
+    const std::size_t ring_max = static_cast<std::size_t>(2.6 / scenario.cycle_s) + 2;
     ro.on_cycle = [&](const sim::CycleRecord& c) {
       const MotionOutput& o = *c.output;
       bool finite = true, outside = false;
@@ -456,6 +458,10 @@ SoakGameResult RunSoakTimeline(const PopulationRobot& robot, const SoakTimeline&
     g.simulated_s += r.duration_s;
     g.cycles += r.cycles;
     g.planning_failures += planning_failures;
+    if (r.max_joint_temperature_c > g.max_joint_temperature_c) {
+      g.max_joint_temperature_c = r.max_joint_temperature_c;
+      g.hottest_joint = r.hottest_joint;
+    }
     if (!r.fell) break;
     SoakFall f;
     f.robot = robot.name;
@@ -463,6 +469,8 @@ SoakGameResult RunSoakTimeline(const PopulationRobot& robot, const SoakTimeline&
     f.segment = seg;
     f.scenario_yaml = yaml;
     f.segment_fall_time_s = r.fall_time_s;
+    f.hottest_joint = r.hottest_joint;
+    f.max_joint_temperature_c = r.max_joint_temperature_c;
     const double game_t = from + std::max(0.0, r.fall_time_s - kSoakSettleS);
     f.game_time_s = game_t;
     const int idx = r.fall_time_s < kSoakSettleS ? -1 : CommandIndexAt(tl, game_t);
@@ -477,8 +485,27 @@ SoakGameResult RunSoakTimeline(const PopulationRobot& robot, const SoakTimeline&
     f.command_class = CommandClass(limits, f.command.request);
     f.previous_class = CommandClass(limits, f.previous.request);
     f.reversal = IsReversal(limits, f.previous.request, f.command.request);
+    const sim::Push* last_push = nullptr;
     for (const sim::Push& p : tl.pushes) {
-      if (p.t >= from && p.t <= game_t && game_t - p.t <= 2.0) f.pushed_before = true;
+      if (p.t >= from && p.t <= game_t && game_t - p.t <= 2.0) {
+        f.pushed_before = true;
+        last_push = &p;
+      }
+    }
+    if (last_push != nullptr) {
+      const double t_push = last_push->t - from + kSoakSettleS;  // segment time
+      const Sample* at_push = nullptr;
+      for (const Sample& s : ring) {
+        if (s.t <= t_push + 1e-9) at_push = &s;
+      }
+      f.push_impulse_ns = std::hypot(last_push->impulse[0], last_push->impulse[1]);
+      f.push_before_s = game_t - last_push->t;
+      if (at_push != nullptr) {
+        f.push_direction_rad = WrapAngle(std::atan2(last_push->impulse[1], last_push->impulse[0]) -
+                                         at_push->X_0T.theta);
+        f.push_support_leg = at_push->support_leg;
+        f.push_phase = at_push->phase;
+      }
     }
     // the state kSoakStateLeadS before the fall, the speed over the 0.5 s before that
     const double t_state = r.fall_time_s - kSoakStateLeadS;
@@ -509,6 +536,13 @@ SoakGameResult RunSoakTimeline(const PopulationRobot& robot, const SoakTimeline&
     from = next < static_cast<int>(tl.commands.size()) ? tl.commands[next].t : tl.duration_s;
   }
   return g;
+}
+
+std::string PushSector(double direction_rad) {
+  const double a = WrapAngle(direction_rad);
+  if (std::abs(a) <= 0.25 * kPi) return "forward";
+  if (std::abs(a) >= 0.75 * kPi) return "backward";
+  return a > 0.0 ? "left" : "right";
 }
 
 double SoakResult::simulated_s() const {
@@ -625,6 +659,16 @@ std::vector<std::pair<std::string, int>> CountBy(
 
 std::string SupportName(int s) { return s == 1 ? "left" : (s == 2 ? "right" : "both"); }
 
+// The report's push column: "-" without a push within 2 s before the fall.
+std::string PushWords(const SoakFall& f) {
+  if (!f.pushed_before || !std::isfinite(f.push_impulse_ns)) return "-";
+  char buf[120];
+  std::snprintf(buf, sizeof(buf), "%.2f, %.0f, %s %.2f, %.2f", f.push_impulse_ns,
+                f.push_direction_rad * 180.0 / kPi, SupportName(f.push_support_leg).c_str(),
+                f.push_phase, f.push_before_s);
+  return buf;
+}
+
 }  // namespace
 
 std::string FormatSoakJson(const SoakResult& r) {
@@ -665,7 +709,9 @@ std::string FormatSoakJson(const SoakResult& r) {
       << ", \"falls_per_hour\": " << JsonNum(g.falls_per_hour())
       << ", \"nonfinite_output_cycles\": " << g.nonfinite_outputs
       << ", \"joint_limit_violation_cycles\": " << g.limit_violations
-      << ", \"planning_failures\": " << g.planning_failures << "}"
+      << ", \"planning_failures\": " << g.planning_failures
+      << ", \"hottest_joint\": " << sim::JsonQuote(g.hottest_joint)
+      << ", \"max_joint_temperature_c\": " << JsonNum(g.max_joint_temperature_c) << "}"
       << (i + 1 < r.games.size() ? "," : "") << "\n";
   }
   o << "  ],\n  \"fall_list\": [\n";
@@ -690,7 +736,14 @@ std::string FormatSoakJson(const SoakResult& r) {
         << ", \"walk_state\": " << f.before.walk_state << ", \"com_error_m\": ["
         << JsonNum(f.before.com_error_m[0]) << ", " << JsonNum(f.before.com_error_m[1])
         << "], \"torso_angles_rad\": [" << JsonNum(f.before.torso_angles[0]) << ", "
-        << JsonNum(f.before.torso_angles[1]) << "]}, \"video\": " << sim::JsonQuote(f.video) << "}";
+        << JsonNum(f.before.torso_angles[1])
+        << "]}, \"hottest_joint\": " << sim::JsonQuote(f.hottest_joint)
+        << ", \"max_joint_temperature_c\": " << JsonNum(f.max_joint_temperature_c)
+        << ", \"push\": {\"impulse_ns\": " << JsonNum(f.push_impulse_ns)
+        << ", \"direction_rad\": " << JsonNum(f.push_direction_rad)
+        << ", \"before_s\": " << JsonNum(f.push_before_s) << ", \"support_leg\": \""
+        << SupportName(f.push_support_leg) << "\", \"phase\": " << JsonNum(f.push_phase) << "}"
+        << ", \"video\": " << sim::JsonQuote(f.video) << "}";
       first = false;
     }
   }
@@ -702,7 +755,7 @@ std::string FormatSoakReport(const SoakResult& r) {
   const SoakRates rates = ComputeRates(r);
   const double sim_s = r.simulated_s();
   std::ostringstream o;
-  char buf[400];
+  char buf[600];
   o << "# lipmwalk-soak\n\n";
   std::snprintf(buf, sizeof(buf),
                 "Commit %s. %zu robots x %d seed(s), %.1f simulated min per game, pushes %s "
@@ -717,12 +770,13 @@ std::string FormatSoakReport(const SoakResult& r) {
                 rates.worst, rates.worst_robot.c_str());
   o << buf;
   o << "## Per game\n\n| robot | seed | simulated min | falls | falls/h | segments | NaN cycles | "
-       "limit cycles |\n|---|---|---|---|---|---|---|---|\n";
+       "limit cycles | hottest joint [C] |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const SoakGameResult& g : r.games) {
-    std::snprintf(buf, sizeof(buf), "| %s | %llu | %.1f | %zu | %.1f | %d | %ld | %ld |\n",
-                  g.robot.c_str(), static_cast<unsigned long long>(g.seed), g.simulated_s / 60.0,
-                  g.falls.size(), g.falls_per_hour(), g.segments, g.nonfinite_outputs,
-                  g.limit_violations);
+    std::snprintf(buf, sizeof(buf),
+                  "| %s | %llu | %.1f | %zu | %.1f | %d | %ld | %ld | %s %.1f |\n", g.robot.c_str(),
+                  static_cast<unsigned long long>(g.seed), g.simulated_s / 60.0, g.falls.size(),
+                  g.falls_per_hour(), g.segments, g.nonfinite_outputs, g.limit_violations,
+                  g.hottest_joint.c_str(), g.max_joint_temperature_c);
     o << buf;
   }
   auto table = [&](const char* title, const std::vector<std::pair<std::string, int>>& v) {
@@ -741,16 +795,23 @@ std::string FormatSoakReport(const SoakResult& r) {
   table("pushed within 2 s before", CountBy(r, [](const SoakGameResult&, const SoakFall& f) {
           return std::string(f.pushed_before ? "pushed" : "not pushed");
         }));
+  table("push direction and support (the last push within 2 s)",
+        CountBy(r, [](const SoakGameResult&, const SoakFall& f) {
+          if (!f.pushed_before || !std::isfinite(f.push_direction_rad)) return std::string("-");
+          return PushSector(f.push_direction_rad) + ", " + SupportName(f.push_support_leg) +
+                 (f.push_phase < 0.5 ? " early" : " late");
+        }));
   o << "\n## Falls\n\n| robot | seed | game t [s] | since cmd [s] | previous | in force | "
-       "speed measured | support, phase | CoM error [mm] | torso roll, pitch [deg] |\n"
-       "|---|---|---|---|---|---|---|---|---|---|\n";
+       "speed measured | support, phase | CoM error [mm] | torso roll, pitch [deg] | "
+       "hottest joint [C] | push: N s, dir [deg], support phase, before [s] |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int listed = 0;
   for (const SoakGameResult& g : r.games) {
     for (const SoakFall& f : g.falls) {
       if (++listed > 200) break;
       std::snprintf(buf, sizeof(buf),
                     "| %s | %llu | %.1f | %.2f | %s | %s%s%s | (%.2f, %.2f, %.2f) | %s %.2f | "
-                    "(%.1f, %.1f) | (%.1f, %.1f) |\n",
+                    "(%.1f, %.1f) | (%.1f, %.1f) | %s %.1f | %s |\n",
                     f.robot.c_str(), static_cast<unsigned long long>(f.seed), f.game_time_s,
                     f.since_command_s, RequestWords(f.previous).c_str(),
                     RequestWords(f.command).c_str(), f.reversal ? " reversal" : "",
@@ -758,7 +819,8 @@ std::string FormatSoakReport(const SoakResult& r) {
                     f.before.measured_speed.y, f.before.measured_speed.theta,
                     SupportName(f.before.support_leg).c_str(), f.before.phase,
                     1e3 * f.before.com_error_m[0], 1e3 * f.before.com_error_m[1],
-                    f.before.torso_angles[0] * 180.0 / kPi, f.before.torso_angles[1] * 180.0 / kPi);
+                    f.before.torso_angles[0] * 180.0 / kPi, f.before.torso_angles[1] * 180.0 / kPi,
+                    f.hottest_joint.c_str(), f.max_joint_temperature_c, PushWords(f).c_str());
       o << buf;
     }
   }

@@ -157,7 +157,26 @@ struct SoakFall {
   std::string scenario_yaml;         ///< the segment's scenario (repeatable with lipmwalk-sim)
   double segment_fall_time_s = 0.0;  ///< the fall time in the segment's scenario [s]
   std::string video;                 ///< file name of the fall's video (--video), else empty
+  /// Motor heat (sim/thermal.h): the hottest joint of the fall's segment and its largest winding
+  /// temperature [C] (the segment ends at the fall, so this is the heat the robot fell with; a
+  /// segment starts cold). From 76 C the simulated motor board derates the joint's current limit.
+  std::string hottest_joint;
+  double max_joint_temperature_c = 0.0;
+  /// The last push that began within 2 s before the fall (pushed_before), NaN / 0 without one:
+  /// its impulse [N s], its direction in the torso's heading frame at the push [rad] (0 pushes
+  /// forward, +pi/2 to the left; the scenario's frame is the start frame, in which the robot
+  /// starts facing +x), how long before the fall it began [s], and the support leg (0 both,
+  /// 1 left, 2 right) and MotionOutput::phase at its start.
+  double push_impulse_ns = std::numeric_limits<double>::quiet_NaN();
+  double push_direction_rad = std::numeric_limits<double>::quiet_NaN();
+  double push_before_s = std::numeric_limits<double>::quiet_NaN();
+  int push_support_leg = 0;
+  double push_phase = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// "forward", "backward", "left" or "right": the 90-degree sector of a push direction in the
+/// torso's heading frame [rad] (0 forward, +pi/2 left; a sector's edges go to forward / backward).
+std::string PushSector(double direction_rad);
 
 struct SoakGameResult {
   std::string robot;
@@ -170,6 +189,10 @@ struct SoakGameResult {
   long limit_violations = 0;          ///< cycles with a joint target outside the joint's range
   double max_limit_excess_rad = 0.0;  ///< largest excess over a joint's range [rad]
   long planning_failures = 0;         ///< debug.planning_failures summed over the segments
+  /// Motor heat: the hottest joint over the game's segments and its largest winding temperature
+  /// [C] (RunResult::hottest_joint, max_joint_temperature_c).
+  std::string hottest_joint;
+  double max_joint_temperature_c = 0.0;
   std::vector<SoakFall> falls;
   double falls_per_hour() const;
 };

@@ -208,6 +208,16 @@ TEST_F(SoakTimelineTest, RegionGridCoversTheEllipsoidAndReversesEachPoint) {
   EXPECT_EQ(pure_forward, 2);
 }
 
+TEST(SoakPushSectorTest, NinetyDegreeSectorsInTheTorsoFrame) {
+  EXPECT_EQ(PushSector(0.0), "forward");
+  EXPECT_EQ(PushSector(0.25 * kPi), "forward");  // an edge goes to forward / backward
+  EXPECT_EQ(PushSector(0.26 * kPi), "left");
+  EXPECT_EQ(PushSector(-0.5 * kPi), "right");
+  EXPECT_EQ(PushSector(0.75 * kPi), "backward");
+  EXPECT_EQ(PushSector(-kPi), "backward");
+  EXPECT_EQ(PushSector(2.0 * kPi + 0.1), "forward");  // wrapped
+}
+
 TEST_F(SoakTimelineTest, CommandClassesAndReversals) {
   WalkRequest r;
   r.mode = WalkRequest::Mode::kSpeed;
@@ -337,6 +347,18 @@ TEST(SoakGameTest, ForcedFallIsRecordedWithItsCommandAndTheGameGoesOn) {
   EXPECT_NEAR(f.segment_fall_time_s, f.game_time_s + kSoakSettleS, 1e-9);
   EXPECT_NEAR(f.before.t, f.segment_fall_time_s - kSoakStateLeadS, 0.013);
   EXPECT_TRUE(std::isfinite(f.before.measured_speed.x));
+  // the push: 15 N s to the left of a robot walking straight ahead from its start heading
+  EXPECT_NEAR(f.push_impulse_ns, 15.0, 1e-9);
+  EXPECT_NEAR(f.push_direction_rad, 0.5 * kPi, 0.2);
+  EXPECT_EQ(PushSector(f.push_direction_rad), "left");
+  EXPECT_NEAR(f.push_before_s, f.game_time_s - 4.0, 1e-9);
+  EXPECT_TRUE(f.push_support_leg == 1 || f.push_support_leg == 2);  // walking: single support
+  EXPECT_GE(f.push_phase, 0.0);
+  EXPECT_LE(f.push_phase, 1.0);
+  // motor heat of the fall's segment: some joint warmed above the 25 C ambient
+  EXPECT_FALSE(f.hottest_joint.empty());
+  EXPECT_GT(f.max_joint_temperature_c, 25.0);
+  EXPECT_GE(g.max_joint_temperature_c, f.max_joint_temperature_c);
   // the second segment: settling, then the stand from 8 s to 14 s, without a fall
   EXPECT_EQ(g.segments, 2);
   EXPECT_NEAR(g.simulated_s, f.segment_fall_time_s + kSoakSettleS + 6.0, 0.03);
