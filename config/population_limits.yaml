@@ -11,6 +11,10 @@
 # robots, seed 1; one push during a 1.33 rad/s turn had felled 4 robots at once), without pushes
 # no change measured (2 falls in 1.5 simulated h, seed 1, with and without). All of it (this file):
 # 4 falls in 3.0 simulated h (1.33 per hour, seeds 1-2), all weak_knees'; the other 8 robots none.
+# The heat relief (soak11, doc/soak.md "Fourth round"): weak_knees' falls on main 318aef7 were its
+# knee motors overheating (the board derates the current limit from 76 C; the knees reached
+# 80-82 C after 300 s of a game and collapsed); the stance rises by up to 10 mm as the hotter knee
+# goes from 60 to 74 C (less bent knees need less torque and heat less).
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
@@ -18,3 +22,7 @@ planner:
   max_turn_rate: 1.0
   speed_region_exponent: 1.5
   min_phase_duration_ratio: 0.95
+observer:
+  heat_relief_height: 0.010
+  heat_relief_start_c: 60.0
+  heat_relief_full_c: 74.0

@@ -91,6 +91,9 @@ observer:                        # paper section 3: CoM observer and pendulum co
   gyro_ankle_roll_gain: 0.0      # [rad s/rad] torso roll rate fed into the ankle roll
   measured_odometry: true        # beyond the paper: odometry takes the step between the soles measured at each support change (false = the commanded steps)
   gyro_odometry: true            # beyond the paper: each step's rotation is the gyro's about the vertical (bias estimated standing; also in open loop; false = the commanded rotation)
+  heat_relief_height: 0.0        # [m] beyond the paper (issue 11, doc/soak.md): the commanded CoM rises by up to this as the hotter knee motor goes from heat_relief_start_c to heat_relief_full_c (less bent knees, less torque and heat; 0 = off)
+  heat_relief_start_c: 60.0      # [C] no raise below this knee temperature (SensorFrame::joint_temperature, LoLA "Temperature")
+  heat_relief_full_c: 74.0       # [C] the full raise from here (the Nao's motor board derates the current from 76 C)
 
 reaction:                        # beyond the paper: the fast loop against pushes (doc/engine.md "The fast loop"); part of the closed loop (off with observer.enabled false)
   step: false                    # off by default (the weak_knees profile falls walking backward-left with it, doc/balance.md); the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it

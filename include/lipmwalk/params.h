@@ -197,6 +197,14 @@ struct ObserverParams {
   /// rotation 0.2 rad off the commanded one keeps the commanded rotation. Independent of
   /// observer.enabled: it moves no joint, only the odometry (and so the target mode's walk).
   bool gyro_odometry = true;
+  /// Beyond the paper (issue 11, the slow loop's heat relief, core/observer/slow_loop.h): the
+  /// commanded CoM rises by up to this much as the hotter knee motor's measured temperature
+  /// (SensorFrame::joint_temperature) goes from heat_relief_start_c to heat_relief_full_c: less
+  /// bent knees need less torque, so a hot knee heats less and stays below the board's derating
+  /// (76 C); 0 = off [m].
+  double heat_relief_height = 0.0;
+  double heat_relief_start_c = 60.0;  ///< no raise below this knee temperature [deg C]
+  double heat_relief_full_c = 74.0;   ///< the full raise from this knee temperature [deg C]
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -374,6 +382,9 @@ void VisitParams(P& p, Visitor&& visit) {
         "rad s/rad");
   visit("observer.measured_odometry", ob.measured_odometry, ParamRange{0, 1}, "-");
   visit("observer.gyro_odometry", ob.gyro_odometry, ParamRange{0, 1}, "-");
+  visit("observer.heat_relief_height", ob.heat_relief_height, ParamRange{0.0, 0.02}, "m");
+  visit("observer.heat_relief_start_c", ob.heat_relief_start_c, ParamRange{20.0, 100.0}, "C");
+  visit("observer.heat_relief_full_c", ob.heat_relief_full_c, ParamRange{20.0, 100.0}, "C");
 
   auto& re = p.reaction;
   visit("reaction.step", re.step, ParamRange{0, 1}, "-");

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "lipmwalk/joints.h"
 
@@ -11,7 +12,7 @@ namespace lipmwalk {
 /// engine checks every field at its boundary and falls back to its model for what is invalid,
 /// reporting the fault in MotionOutput::debug (a NaN never reaches a joint target).
 struct SensorFrame {
-  double time = 0.0;               ///< monotonic time of the measurement [s]
+  double time = 0.0;                ///< monotonic time of the measurement [s]
   LolaJointArray joint_position{};  ///< measured joint angles, LoLA order [rad]
   /// Specific force at the accelerometer in the torso frame T [m/s^2]: (0, 0, +9.81) when the
   /// robot stands upright at rest. (LoLA's raw sign convention is converted by the adapter.)
@@ -22,6 +23,16 @@ struct SensorFrame {
   std::array<double, 2> torso_angles{};
   /// Force sensitive resistors, LoLA order (LFoot FL, FR, RL, RR, then RFoot) [kg].
   std::array<double, 8> fsr{};
+  /// Motor winding temperatures, LoLA order (LoLA "Temperature") [deg C]; NaN where the robot does
+  /// not report them. Only the slow loop's heat relief reads them (observer.heat_relief_*,
+  /// core/observer/slow_loop.h): the Nao's motor board derates a hot joint's current from 76 C.
+  LolaJointArray joint_temperature = UnknownJointArray();
+
+  static constexpr LolaJointArray UnknownJointArray() {
+    LolaJointArray a{};
+    for (double& x : a) x = std::numeric_limits<double>::quiet_NaN();
+    return a;
+  }
 };
 
 }  // namespace lipmwalk

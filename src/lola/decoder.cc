@@ -252,6 +252,7 @@ DecodeResult Decoder::Decode(const std::uint8_t* data, std::size_t size, double 
   if (!r.ok()) ++counters_.packets_with_errors;
   counters_.unknown_keys += static_cast<std::uint64_t>(r.unknown_keys);
   if (r.flags & kDecodeAccelerometerSuspect) ++counters_.accelerometer_suspect;
+  f.joint_temperature = s.temperature;  // the engine's heat relief reads them (sensor_frame.h)
   if (frame != nullptr) *frame = f;
   if (sensors != nullptr) *sensors = s;
   return r;

@@ -277,6 +277,7 @@ SensorFrame Simulator::Measure() {
   TiltImu(options_.variation.imu_angle_bias_rad, &truth);
   SensorFrame measured = noise_.Corrupt(truth);
   measured.time = d_->time;
+  measured.joint_temperature = thermal_.winding_c();  // LoLA's "Temperature" (thermal.h)
 
   truth_.time = d_->time;
   truth_.p_WT = Eigen::Vector3d(d_->xpos + 3 * ix_.torso_body);

@@ -485,6 +485,32 @@ TEST(SoakGameTest, PopulationLimitsKeepTheRunawayRobotsFromRunningAway) {
   EXPECT_NEAR(v_on, v_off, 0.03 * v_off);
 }
 
+// doc/soak.md, fourth round: weak_knees' falls on main 318aef7 were its knee motors overheating.
+// Its seed-1 game (lipmwalk-soak --robots 4 --seeds 2 --params config/population_limits.yaml):
+// after 300 s of random commands the knee windings reach 80-82 C, where the simulated motor board
+// derates the current limit (from 76 C; x0.7 at 80 C, sim/thermal.h), the knees collapse and the
+// robot tips over backward at game time 305.8 s with the overlay of 318aef7 (stance 0.262 m). With
+// the overlay's stance 10 mm higher the knees are less bent (less torque, less copper loss) and
+// stay below the derating threshold: the same 310 s of the same game, no fall.
+TEST(SoakGameTest, PopulationOverlayKeepsWeakKneesCoolInTheGameItFellIn) {
+  PopulationRobot weak;
+  weak.name = "weak_knees";
+  weak.kind = "profile";
+  SoakOptions o;
+  o.draw_params = DefaultParams();
+  o.params = PopulationLimitsParams();
+  SoakTimeline tl =
+      DrawTimeline(ReadSpeedLimits(o.draw_params), ReadStepLimits(o.draw_params), 600.0, false, 1);
+  tl.duration_s = 310.0;
+  while (tl.commands.back().t >= tl.duration_s) tl.commands.pop_back();
+  const SoakGameResult g = RunSoakTimeline(weak, tl, 1, o);
+  EXPECT_EQ(g.falls.size(), 0u) << "fell at game time " << g.falls[0].game_time_s << " s, "
+                                << g.falls[0].hottest_joint << " at "
+                                << g.falls[0].max_joint_temperature_c << " C";
+  EXPECT_NEAR(g.simulated_s, kSoakSettleS + 310.0, 0.013);
+  EXPECT_LT(g.max_joint_temperature_c, 76.0);  // below the board's derating threshold
+}
+
 // The region grid's point 42 ((0.212, 0, -1.13) of the default ellipsoid, clipped by the planner
 // to the population's region): random:1 fell on it at 3.8 s on main 781481a with
 // config/population_limits.yaml of that commit (lipmwalk-soak --grid, doc/soak.md); with the

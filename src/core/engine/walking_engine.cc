@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -21,8 +22,8 @@
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
-#include "core/odometry/odometry_model.h"
 #include "core/observer/slow_loop.h"
+#include "core/odometry/odometry_model.h"
 #include "core/pendulum/pendulum_phase.h"
 #include "core/pendulum/pendulum_refit.h"
 #include "core/pendulum/support_change_timing.h"
@@ -135,6 +136,7 @@ struct WalkingEngine::Impl {
     innovation_bias = Eigen::Vector2d::Zero();
     reaction = engine::PushReactionState{};
     com_offset = observer::ComOffsetState{};
+    heat_relief = observer::HeatReliefState{};
     planned_duration = 0.0;
     duration_ratio = observer::RatioEstimate{};
     step_ratio_x = observer::RatioEstimate{};
@@ -738,6 +740,13 @@ struct WalkingEngine::Impl {
     // the slow loop: the commanded CoM absorbs the persistent offset (zero when off)
     target.p_FC.x() -= com_offset.offset.x();
     target.p_FC.y() -= com_offset.offset.y();
+    // the slow loop's heat relief: a hot knee gets a higher stance (slow_loop.h; zero when off)
+    const ObserverParams& ob = params.observer;
+    observer::UpdateHeatRelief(ob.enabled ? observer::HottestKnee(frame.joint_temperature)
+                                          : std::numeric_limits<double>::quiet_NaN(),
+                               dt, ob.heat_relief_start_c, ob.heat_relief_full_c,
+                               ob.heat_relief_height, &heat_relief);
+    target.p_FC.z() += heat_relief.raise_m;
     target.torso_yaw = 0.5 * (target.left.yaw + target.right.yaw);
     target.torso_pitch = params.stance.torso_pitch;
     target.torso_roll = engine::CalcTorsoRoll(params.body_motion, target);
@@ -978,6 +987,7 @@ struct WalkingEngine::Impl {
   Eigen::Vector2d innovation_bias = Eigen::Vector2d::Zero();  // constant part of x_m - x_e [m]
   engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
+  observer::HeatReliefState heat_relief;     // the slow loop's stance raise for hot knees
   observer::RatioEstimate duration_ratio;    // executed / planned single support duration
   observer::RatioEstimate step_ratio_x;      // measured / commanded forward step
   observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step

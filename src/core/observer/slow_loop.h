@@ -25,6 +25,8 @@
 
 #include <Eigen/Core>
 
+#include "lipmwalk/joints.h"
+
 namespace lipmwalk::observer {
 
 /// The persistent CoM offset: measured minus expected CoM, in the walking frame Q [m].
@@ -60,5 +62,29 @@ struct RatioEstimate {
 /// @param max_change bound on |ratio − 1| [-], in [0, 1)
 void UpdateRatio(double sample, double weight, double tau, double max_change,
                  RatioEstimate* state) noexcept;
+
+/// The heat relief (issue 11, doc/soak.md "Fourth round"): how far the commanded CoM is raised
+/// because a knee motor is hot. A bent knee carries the body's weight on a lever that grows with
+/// its flexion; its copper loss grows with the torque squared. The soak's weak_knees robot (knee
+/// servos at 0.7 of the nominal stall torque) reached 80-82 C after 300 s of random commands,
+/// where the Nao's motor board derates the current limit (from 76 C), and its knees collapsed;
+/// with the CoM 10 mm higher (mean knee 1.03 -> 0.74 rad) its knees were at 58 C at 300 s.
+struct HeatReliefState {
+  double raise_m = 0.0;  ///< [m], the commanded CoM's rise, in [0, max_raise]
+};
+
+/// The raise this temperature asks for: max_raise · clamp((T − start) / (full − start), 0, 1)
+/// [m]; 0 for a non-finite T (not reported), max_raise <= 0 or full <= start.
+double HeatReliefTarget(double hottest_c, double start_c, double full_c, double max_raise) noexcept;
+
+/// One cycle: the raise moves toward HeatReliefTarget by at most kHeatReliefRate · dt (a 1 C
+/// step of LoLA's temperature moves the stance smoothly; motor heat changes over minutes).
+inline constexpr double kHeatReliefRate = 0.002;  ///< [m/s]
+void UpdateHeatRelief(double hottest_c, double dt, double start_c, double full_c, double max_raise,
+                      HeatReliefState* state) noexcept;
+
+/// The hotter of the two knee pitch motors' temperatures [C] (LoLA order), ignoring non-finite
+/// and implausible values (outside (−50, 200) C); NaN if neither is usable.
+double HottestKnee(const LolaJointArray& temperature_c) noexcept;
 
 }  // namespace lipmwalk::observer

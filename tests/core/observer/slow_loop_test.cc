@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+
+#include "lipmwalk/sensor_frame.h"
 
 namespace lipmwalk::observer {
 namespace {
@@ -101,6 +104,58 @@ GTEST_TEST(SlowLoopTest, StepSizedByTheRatiosWalksTheRequestedSpeed) {
   EXPECT_NEAR(real_speed, v, 1e-9);
   // without the ratios the same robot walks lag / shortening = 1.146 times the request
   EXPECT_NEAR(v * T * lag / (T * shortening) / v, 1.1458, 1e-4);
+}
+
+// The heat relief's schedule: none below start, linear to max_raise at full, held above; nothing
+// for an unreported temperature, a zero height or an empty band.
+GTEST_TEST(SlowLoopTest, HeatReliefTargetIsLinearBetweenStartAndFull) {
+  EXPECT_EQ(HeatReliefTarget(25.0, 60.0, 74.0, 0.01), 0.0);
+  EXPECT_EQ(HeatReliefTarget(60.0, 60.0, 74.0, 0.01), 0.0);
+  EXPECT_NEAR(HeatReliefTarget(67.0, 60.0, 74.0, 0.01), 0.005, 1e-15);
+  EXPECT_NEAR(HeatReliefTarget(74.0, 60.0, 74.0, 0.01), 0.01, 1e-15);
+  EXPECT_NEAR(HeatReliefTarget(95.0, 60.0, 74.0, 0.01), 0.01, 1e-15);
+  EXPECT_EQ(HeatReliefTarget(std::numeric_limits<double>::quiet_NaN(), 60.0, 74.0, 0.01), 0.0);
+  EXPECT_EQ(HeatReliefTarget(80.0, 60.0, 74.0, 0.0), 0.0);   // off
+  EXPECT_EQ(HeatReliefTarget(80.0, 74.0, 74.0, 0.01), 0.0);  // no band
+}
+
+// The raise follows the schedule at kHeatReliefRate: from 0 to the full 10 mm in 5 s of 12 ms
+// cycles, back down at the same rate once the knee has cooled; a non-finite temperature lets it
+// fall back to 0 (nothing is known, the nominal stance is the safe one).
+GTEST_TEST(SlowLoopTest, HeatReliefRaiseIsRateLimited) {
+  HeatReliefState s;
+  const double dt = 0.012;
+  UpdateHeatRelief(80.0, dt, 60.0, 74.0, 0.01, &s);
+  EXPECT_NEAR(s.raise_m, kHeatReliefRate * dt, 1e-15);
+  int cycles = 1;
+  while (s.raise_m < 0.01 && cycles < 10000) {
+    UpdateHeatRelief(80.0, dt, 60.0, 74.0, 0.01, &s);
+    ++cycles;
+  }
+  EXPECT_NEAR(cycles * dt, 0.01 / kHeatReliefRate, dt);
+  EXPECT_EQ(s.raise_m, 0.01);  // it stops at the target, exactly
+  UpdateHeatRelief(67.0, dt, 60.0, 74.0, 0.01, &s);
+  EXPECT_NEAR(s.raise_m, 0.01 - kHeatReliefRate * dt, 1e-15);
+  for (int k = 0; k < 10000; ++k) {
+    UpdateHeatRelief(std::numeric_limits<double>::quiet_NaN(), dt, 60.0, 74.0, 0.01, &s);
+  }
+  EXPECT_EQ(s.raise_m, 0.0);
+  UpdateHeatRelief(80.0, 0.0, 60.0, 74.0, 0.01, &s);  // no time: no change
+  EXPECT_EQ(s.raise_m, 0.0);
+}
+
+GTEST_TEST(SlowLoopTest, HottestKneeIgnoresOtherJointsAndBadValues) {
+  LolaJointArray t{};
+  for (double& x : t) x = 30.0;
+  t[Index(Joint::kLHipPitch)] = 90.0;  // not a knee
+  t[Index(Joint::kLKneePitch)] = 55.0;
+  t[Index(Joint::kRKneePitch)] = 61.5;
+  EXPECT_EQ(HottestKnee(t), 61.5);
+  t[Index(Joint::kRKneePitch)] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(HottestKnee(t), 55.0);
+  t[Index(Joint::kLKneePitch)] = 1e9;  // implausible
+  EXPECT_TRUE(std::isnan(HottestKnee(t)));
+  EXPECT_TRUE(std::isnan(HottestKnee(SensorFrame{}.joint_temperature)));  // not reported
 }
 
 }  // namespace
