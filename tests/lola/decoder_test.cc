@@ -102,6 +102,7 @@ GTEST_TEST(DecoderTest, DecodesEveryKeyOfAFullPacket) {
     EXPECT_EQ(f.joint_position[i], TestValue(k(SensorKey::kPosition), i));
     EXPECT_EQ(s.stiffness[i], TestValue(k(SensorKey::kStiffness), i));
     EXPECT_EQ(s.temperature[i], TestValue(k(SensorKey::kTemperature), i));
+    EXPECT_EQ(f.joint_temperature[i], s.temperature[i]);  // the engine's heat relief reads it
     EXPECT_EQ(s.current[i], TestValue(k(SensorKey::kCurrent), i));
     EXPECT_EQ(s.status[i], i % 4);
   }
@@ -392,6 +393,7 @@ GTEST_TEST(DecoderTest, TruncatedPacketKeepsCompleteKeys) {
   EXPECT_EQ(f.joint_position[3], TestValue(0, 3));
   EXPECT_EQ(s.stiffness[3], TestValue(1, 3));
   EXPECT_TRUE(AllNaN(s.temperature));
+  EXPECT_TRUE(AllNaN(f.joint_temperature));
   EXPECT_TRUE(AllNaN(f.accelerometer));
 }
 

@@ -166,6 +166,9 @@ GTEST_TEST(ThermalTest, AnOverheatedJointHasNoTorque) {
   sim.Reset(q, stiffness);
   EXPECT_EQ(sim.joint_temperature_status()[kKnee], 3);
   sim.Step(ToLola(q), stiffness);
+  // the controller's frame reports the windings, as LoLA's Temperature (the heat relief reads it;
+  // the frame may be a cycle or two old: the winding cools by less than 0.1 C per cycle here)
+  EXPECT_NEAR(sim.frame().joint_temperature[kKnee], sim.joint_temperature_c()[kKnee], 0.5);
   EXPECT_EQ(sim.data()->ctrl[sim.index().actuator_id[kKnee]], 0.0);
   EXPECT_EQ(sim.joint_current_a()[kKnee], 0.0);
   // and it cools towards the 25 C ambient through the housing (12 s, winding time constant 10 s)

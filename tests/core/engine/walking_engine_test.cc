@@ -19,6 +19,7 @@
 #include "core/body/com_placement.h"
 #include "core/body/kinematics.h"
 #include "core/body/nao_data.h"
+#include "core/observer/slow_loop.h"
 #include "echo_loop.h"
 #include "walk_requests.h"
 
@@ -761,6 +762,56 @@ GTEST_TEST(WalkingEngineTest, ConstantComOffsetIsAbsorbedByTheBiasEstimate) {
       EXPECT_GT(after, 0.005) << "tau " << tau;  // the paper's observer keeps chasing it
     }
   }
+}
+
+// The slow loop's heat relief (issue 11, core/observer/slow_loop.h) through the engine: standing
+// with both knees reported at 80 C (above heat_relief_full_c) the commanded CoM sits the full
+// heat_relief_height higher above the sole than with knees at 30 C (the CoM placement is exact to
+// 50 µm), reached at kHeatReliefRate; with the relief off, or without a reported temperature, the
+// targets are those of cold knees bit for bit.
+GTEST_TEST(WalkingEngineTest, HeatReliefRaisesTheStanceForHotKneesOnly) {
+  const body::BodyModel model = body::MakeBodyModel();
+  auto com_height = [&](const LolaJointArray& targets) {
+    body::LinkPoses poses;
+    const JointArray q = FromLola(targets);
+    body::CalcLinkPoses(model, q, &poses);
+    const Eigen::Isometry3d X_TL = body::CalcSolePose(model, poses, body::Side::kLeft);
+    return (X_TL.inverse() * body::CalcCenterOfMass(model, poses)).z();
+  };
+  auto stand_with = [&](const Params& params, double knee_c, double seconds) {
+    EchoLoop loop(params);
+    const int cycles = static_cast<int>(seconds / params.cycle_time);
+    for (int k = 0; k < cycles; ++k) {
+      SensorFrame f = loop.frame();
+      if (std::isfinite(knee_c)) {
+        f.joint_temperature.fill(30.0);
+        f.joint_temperature[Index(Joint::kLKneePitch)] = knee_c;
+        f.joint_temperature[Index(Joint::kRKneePitch)] = knee_c;
+      }
+      loop.StepWith(f, Stand());
+    }
+    return loop.out().joint_target;
+  };
+  Params params;
+  params.observer.heat_relief_height = 0.010;
+  params.observer.heat_relief_start_c = 60.0;
+  params.observer.heat_relief_full_c = 74.0;
+  const double settle = 1.0 + 0.010 / observer::kHeatReliefRate + 1.0;  // blend, rise, margin
+  const LolaJointArray cold = stand_with(params, 30.0, settle);
+  const LolaJointArray hot = stand_with(params, 80.0, settle);
+  EXPECT_NEAR(com_height(hot) - com_height(cold), 0.010, 1e-4);
+  EXPECT_LT(hot[Index(Joint::kLKneePitch)], cold[Index(Joint::kLKneePitch)] - 0.05);  // less bent
+  // the rise runs from the first cycle (the first second blends the output from the measured
+  // posture): after 2.5 s half of it
+  const LolaJointArray rising = stand_with(params, 80.0, 2.5);
+  EXPECT_NEAR(com_height(rising) - com_height(cold), 0.005, 5e-4);
+  // off, or no temperature reported: no change at all
+  const LolaJointArray unknown =
+      stand_with(params, std::numeric_limits<double>::quiet_NaN(), settle);
+  EXPECT_EQ(unknown, cold);
+  Params off = params;
+  off.observer.heat_relief_height = 0.0;
+  EXPECT_EQ(stand_with(off, 80.0, settle), stand_with(off, 30.0, settle));
 }
 
 }  // namespace
