@@ -13,8 +13,10 @@
 # 4 falls in 3.0 simulated h (1.33 per hour, seeds 1-2), all weak_knees'; the other 8 robots none.
 # The heat relief (soak11, doc/soak.md "Fourth round"): weak_knees' falls on main 318aef7 were its
 # knee motors overheating (the board derates the current limit from 76 C; the knees reached
-# 80-82 C after 300 s of a game and collapsed); the stance rises by up to 10 mm as the hotter knee
-# goes from 60 to 74 C (less bent knees need less torque and heat less).
+# 80-82 C after 300 s of a game and collapsed); the stance rises by up to 15 mm as the hotter knee
+# goes from 50 to 70 C (less bent knees need less torque and heat less). Measured (9 robots, seeds
+# 1-2, 3.0 simulated h): 2 falls (random:1 at 15 s, random:4), weak_knees none, its knees at most
+# 75.9 C; 10 mm from 60 to 74 C: 2 falls too, but weak_knees' knees still reached 82 C.
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
@@ -23,6 +25,6 @@ planner:
   speed_region_exponent: 1.5
   min_phase_duration_ratio: 0.95
 observer:
-  heat_relief_height: 0.010
-  heat_relief_start_c: 60.0
-  heat_relief_full_c: 74.0
+  heat_relief_height: 0.015
+  heat_relief_start_c: 50.0
+  heat_relief_full_c: 70.0
