@@ -20,7 +20,10 @@
 // - the step ratio (observer.step_ratio_time_constant, observer.max_step_ratio_change): measured
 //   (from the joint angles at the support change) over commanded forward step, per step; the
 //   planner's forward step is divided by it (the servo lag compensated).
-// Every function is allocation-free and noexcept; units SI.
+// And one persistent state of the robot that is measured, not estimated (issue 11): the heat
+// relief (observer.heat_relief_*, off at height 0), the commanded CoM raised while a knee motor
+// is hot (HeatReliefTarget below).
+// Every function is allocation-free and noexcept; units SI (temperatures in degrees C, as LoLA's).
 #pragma once
 
 #include <Eigen/Core>
