@@ -16,7 +16,8 @@
 # 80-82 C after 300 s of a game and collapsed); the stance rises by up to 15 mm as the hotter knee
 # goes from 50 to 70 C (less bent knees need less torque and heat less). Measured (9 robots, seeds
 # 1-2, 3.0 simulated h): 2 falls (random:1 at 15 s, random:4), weak_knees none, its knees at most
-# 75.9 C; 10 mm from 60 to 74 C: 2 falls too, but weak_knees' knees still reached 82 C.
+# 75.9 C; 10 mm from 60 to 74 C: 2 falls too, but weak_knees' knees still reached 82 C. Seeds 1-4
+# (6.0 simulated h): 9 falls, weak_knees 1 in 4 games (main 318aef7: 4 in 4, all with 82 C knees).
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
