@@ -208,6 +208,16 @@ TEST_F(SoakTimelineTest, RegionGridCoversTheEllipsoidAndReversesEachPoint) {
   EXPECT_EQ(pure_forward, 2);
 }
 
+TEST(SoakPushSectorTest, NinetyDegreeSectorsInTheTorsoFrame) {
+  EXPECT_EQ(PushSector(0.0), "forward");
+  EXPECT_EQ(PushSector(0.25 * kPi), "forward");  // an edge goes to forward / backward
+  EXPECT_EQ(PushSector(0.26 * kPi), "left");
+  EXPECT_EQ(PushSector(-0.5 * kPi), "right");
+  EXPECT_EQ(PushSector(0.75 * kPi), "backward");
+  EXPECT_EQ(PushSector(-kPi), "backward");
+  EXPECT_EQ(PushSector(2.0 * kPi + 0.1), "forward");  // wrapped
+}
+
 TEST_F(SoakTimelineTest, CommandClassesAndReversals) {
   WalkRequest r;
   r.mode = WalkRequest::Mode::kSpeed;
@@ -337,6 +347,18 @@ TEST(SoakGameTest, ForcedFallIsRecordedWithItsCommandAndTheGameGoesOn) {
   EXPECT_NEAR(f.segment_fall_time_s, f.game_time_s + kSoakSettleS, 1e-9);
   EXPECT_NEAR(f.before.t, f.segment_fall_time_s - kSoakStateLeadS, 0.013);
   EXPECT_TRUE(std::isfinite(f.before.measured_speed.x));
+  // the push: 15 N s to the left of a robot walking straight ahead from its start heading
+  EXPECT_NEAR(f.push_impulse_ns, 15.0, 1e-9);
+  EXPECT_NEAR(f.push_direction_rad, 0.5 * kPi, 0.2);
+  EXPECT_EQ(PushSector(f.push_direction_rad), "left");
+  EXPECT_NEAR(f.push_before_s, f.game_time_s - 4.0, 1e-9);
+  EXPECT_TRUE(f.push_support_leg == 1 || f.push_support_leg == 2);  // walking: single support
+  EXPECT_GE(f.push_phase, 0.0);
+  EXPECT_LE(f.push_phase, 1.0);
+  // motor heat of the fall's segment: some joint warmed above the 25 C ambient
+  EXPECT_FALSE(f.hottest_joint.empty());
+  EXPECT_GT(f.max_joint_temperature_c, 25.0);
+  EXPECT_GE(g.max_joint_temperature_c, f.max_joint_temperature_c);
   // the second segment: settling, then the stand from 8 s to 14 s, without a fall
   EXPECT_EQ(g.segments, 2);
   EXPECT_NEAR(g.simulated_s, f.segment_fall_time_s + kSoakSettleS + 6.0, 0.03);
@@ -461,6 +483,32 @@ TEST(SoakGameTest, PopulationLimitsKeepTheRunawayRobotsFromRunningAway) {
   const double v_on = TrueForwardSpeed(nominal, limited, 0.20);
   const double v_off = TrueForwardSpeed(nominal, off, 0.20);
   EXPECT_NEAR(v_on, v_off, 0.03 * v_off);
+}
+
+// doc/soak.md, fourth round: weak_knees' falls on main 318aef7 were its knee motors overheating.
+// Its seed-1 game (lipmwalk-soak --robots 4 --seeds 2 --params config/population_limits.yaml):
+// after 300 s of random commands the knee windings reach 80-82 C, where the simulated motor board
+// derates the current limit (from 76 C; x0.7 at 80 C, sim/thermal.h), the knees collapse and the
+// robot tips over backward at game time 305.8 s with the overlay of 318aef7 (stance 0.262 m). With
+// the overlay's stance 10 mm higher the knees are less bent (less torque, less copper loss) and
+// stay below the derating threshold: the same 310 s of the same game, no fall.
+TEST(SoakGameTest, PopulationOverlayKeepsWeakKneesCoolInTheGameItFellIn) {
+  PopulationRobot weak;
+  weak.name = "weak_knees";
+  weak.kind = "profile";
+  SoakOptions o;
+  o.draw_params = DefaultParams();
+  o.params = PopulationLimitsParams();
+  SoakTimeline tl =
+      DrawTimeline(ReadSpeedLimits(o.draw_params), ReadStepLimits(o.draw_params), 600.0, false, 1);
+  tl.duration_s = 310.0;
+  while (tl.commands.back().t >= tl.duration_s) tl.commands.pop_back();
+  const SoakGameResult g = RunSoakTimeline(weak, tl, 1, o);
+  EXPECT_EQ(g.falls.size(), 0u) << "fell at game time " << g.falls[0].game_time_s << " s, "
+                                << g.falls[0].hottest_joint << " at "
+                                << g.falls[0].max_joint_temperature_c << " C";
+  EXPECT_NEAR(g.simulated_s, kSoakSettleS + 310.0, 0.013);
+  EXPECT_LT(g.max_joint_temperature_c, 76.0);  // below the board's derating threshold
 }
 
 // The region grid's point 42 ((0.212, 0, -1.13) of the default ellipsoid, clipped by the planner
