@@ -92,23 +92,34 @@ double Slope(const std::vector<double>& t, const std::vector<double>& y) {
   return den > 0.0 ? num / den : kNaN;
 }
 
+}  // namespace
+
+sim::RunOptions CourseRunOptions(std::vector<CourseLeg> legs, CourseController** course) {
+  *course = nullptr;
+  sim::RunOptions o;
+  o.write_files = false;
+  o.write_timing = false;
+  o.make_controller = [legs = std::move(legs), course](const sim::Scenario& s,
+                                                       const sim::Simulator& simulator) {
+    sim::ControllerSetup setup = sim::MakeController(s, simulator);
+    auto c = std::make_unique<CourseController>(std::move(setup.controller), legs, kCourseStandS,
+                                                s.cycle_s);
+    *course = c.get();
+    setup.controller = std::move(c);
+    return setup;
+  };
+  return o;
+}
+
+namespace {
+
 OdometryRun RunJob(const Job& job, const std::string& params_yaml) {
   double duration = kCourseStandS + 1.0;
   for (const CourseLeg& leg : job.legs) duration += LegAllowance(leg);
   const sim::Scenario scenario =
       sim::ParseScenario(ScenarioText(job, params_yaml, duration), job.item + ".yaml");
   CourseController* course = nullptr;
-  sim::RunOptions o;
-  o.write_files = false;
-  o.write_timing = false;
-  o.make_controller = [&](const sim::Scenario& s, const sim::Simulator& simulator) {
-    sim::ControllerSetup setup = sim::MakeController(s, simulator);
-    auto c = std::make_unique<CourseController>(std::move(setup.controller), job.legs,
-                                                kCourseStandS, s.cycle_s);
-    course = c.get();
-    setup.controller = std::move(c);
-    return setup;
-  };
+  sim::RunOptions o = CourseRunOptions(job.legs, &course);
   OdometryRun run;
   run.kind = job.kind;
   run.item = job.item;

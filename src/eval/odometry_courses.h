@@ -87,6 +87,11 @@ class CourseController : public sim::Controller {
   std::vector<double> leg_starts_;
 };
 
+/// Run options that drive the scenario's engine through `legs` (a CourseController starting at
+/// kCourseStandS) without writing files; *course points to the controller once the run has made
+/// it (nullptr before). The caller adds its own on_cycle.
+sim::RunOptions CourseRunOptions(std::vector<CourseLeg> legs, CourseController** course);
+
 /// One point of a path plot: the true torso ground pose and the odometry, start frame.
 struct PathSample {
   double t = 0.0;

@@ -224,18 +224,7 @@ GTEST_TEST(OdometryCoursesTest, SquareWithAnExactGyroKeepsTheGyrosHeading) {
   }
   ASSERT_EQ(legs.size(), 8u);
   CourseController* course = nullptr;
-  sim::RunOptions o;
-  o.write_files = false;
-  o.write_timing = false;
-  o.make_controller = [&](const sim::Scenario& s, const sim::Simulator& simulator) {
-    sim::ControllerSetup setup = sim::MakeController(s, simulator);
-    auto c = std::make_unique<CourseController>(std::move(setup.controller), legs, kCourseStandS,
-                                                s.cycle_s);
-    course = c.get();
-    setup.controller = std::move(c);
-    return setup;
-  };
-  const sim::RunResult r = sim::RunScenario(scenario, o);
+  const sim::RunResult r = sim::RunScenario(scenario, CourseRunOptions(legs, &course));
   ASSERT_FALSE(r.fell);
   ASSERT_TRUE(course != nullptr && course->done());
   const double error_deg =
