@@ -230,7 +230,8 @@ const BalanceTarget& Row(const std::vector<BalanceTarget>& t, const std::string&
   return none;
 }
 
-TEST(BalanceTargets, RatiosPerRobotThenTheMedianAndTheNominalFigures) {
+// A result of three robots (nominal, a, b) with empty per-robot figures.
+BalanceResult ThreeRobots() {
   BalanceResult r;
   for (const char* name : {"nominal", "a", "b"}) {
     PopulationRobot robot;
@@ -238,6 +239,11 @@ TEST(BalanceTargets, RatiosPerRobotThenTheMedianAndTheNominalFigures) {
     r.robots.push_back(robot);
   }
   r.per_robot.resize(3);
+  return r;
+}
+
+TEST(BalanceTargets, RatiosPerRobotThenTheMedianAndTheNominalFigures) {
+  BalanceResult r = ThreeRobots();
   // lateral on the spot: closed 3.5, 2.0, 4.0; open 2.5, 2.0, 2.0 -> ratios 1.4, 1.0, 2.0
   const double closed[3] = {3.5, 2.0, 4.0}, open[3] = {2.5, 2.0, 2.0};
   for (int i = 0; i < 3; ++i) {
@@ -354,14 +360,8 @@ RampPoint TwoSeeds(double s1, double s2, double com1, double com2) {
 }
 
 TEST(BalanceStatistics, EveryMetricsMedianAndIntervalOverRobotsOrRobotsTimesSeeds) {
-  BalanceResult r;
+  BalanceResult r = ThreeRobots();
   r.options.seeds = 2;
-  for (const char* name : {"nominal", "a", "b"}) {
-    PopulationRobot robot;
-    robot.name = name;
-    r.robots.push_back(robot);
-  }
-  r.per_robot.resize(3);
   const double closed[3] = {3.5, 2.0, 4.0}, open[3] = {2.5, 2.0, 2.0};
   for (int i = 0; i < 3; ++i) {
     RobotBalance& b = r.per_robot[i];
