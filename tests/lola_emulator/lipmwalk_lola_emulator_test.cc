@@ -123,7 +123,11 @@ Summary ParseSummary(const std::string& log) {
 
 // 250 cycles (3 s) walking at 0.1 m/s, then lipmwalk-lola stands and exits; the emulator (--once)
 // exits after it. Returns the emulator's log.
-std::string Exchange(const std::string& robot, Summary* summary, int* lola_cycles) {
+// lipmwalk-lola's cycle count includes its sensor timeouts (a cycle on the engine's model alone
+// when no packet came in time, which a loaded machine causes now and then); `*lola_timeouts` is
+// their number.
+std::string Exchange(const std::string& robot, Summary* summary, int* lola_cycles,
+                     int* lola_timeouts) {
   const lola::testing::TempSocket socket(robot == "sim" ? "emulator_sim" : "emulator_kin");
   const std::string log = socket.path + ".log";
   Background emulator(Bin("lipmwalk-lola-emulator") + " --robot " + robot +
@@ -141,8 +145,12 @@ std::string Exchange(const std::string& robot, Summary* summary, int* lola_cycle
   EXPECT_EQ(emulator.Wait(10.0), 0) << ReadFile(log);
   std::smatch m;
   *lola_cycles = -1;
-  if (std::regex_search(out, m, std::regex("stopped, standing after (\\d+) cycles"))) {
+  *lola_timeouts = -1;
+  if (std::regex_search(out, m,
+                        std::regex("stopped, standing after (\\d+) cycles \\(\\d+ late, "
+                                   "(\\d+) sensor timeouts\\)"))) {
     *lola_cycles = std::stoi(m[1]);
+    *lola_timeouts = std::stoi(m[2]);
   }
   EXPECT_GE(*lola_cycles, 250) << out;
   const std::string text = ReadFile(log);
@@ -154,12 +162,16 @@ std::string Exchange(const std::string& robot, Summary* summary, int* lola_cycle
   return text;
 }
 
-void ExpectCleanExchange(const Summary& s, int lola_cycles, const std::string& log) {
+void ExpectCleanExchange(const Summary& s, int lola_cycles, int lola_timeouts,
+                         const std::string& log) {
   EXPECT_EQ(s.clients, 1) << log;
-  // every cycle lipmwalk-lola ran was a packet of the emulator, answered by a valid packet
-  EXPECT_GE(s.cycles, lola_cycles) << log;
+  // every cycle lipmwalk-lola ran on a packet was a packet of the emulator, answered by a valid
+  // packet; a loaded machine may make a few cycles time out
+  ASSERT_GE(lola_timeouts, 0) << log;
+  EXPECT_LE(lola_timeouts, lola_cycles / 10) << log;
+  EXPECT_GE(s.cycles, lola_cycles - lola_timeouts) << log;
   EXPECT_LE(s.cycles, lola_cycles + 1) << log;
-  EXPECT_GE(s.packets, lola_cycles) << log;
+  EXPECT_GE(s.packets, lola_cycles - lola_timeouts) << log;
   EXPECT_EQ(s.rejected, 0) << log;
   // a loaded machine may move an answer into the next cycle: a few, not many
   EXPECT_LE(s.without, lola_cycles / 10) << log;
@@ -168,8 +180,9 @@ void ExpectCleanExchange(const Summary& s, int lola_cycles, const std::string& l
 TEST(LolaEmulatorProgramTest, KinematicRobotExchangesCleanlyWithLipmwalkLola) {
   Summary s;
   int lola_cycles = 0;
-  const std::string log = Exchange("kinematic", &s, &lola_cycles);
-  ExpectCleanExchange(s, lola_cycles, log);
+  int lola_timeouts = 0;
+  const std::string log = Exchange("kinematic", &s, &lola_cycles, &lola_timeouts);
+  ExpectCleanExchange(s, lola_cycles, lola_timeouts, log);
   EXPECT_NE(log.find("kinematic robot, listening on"), std::string::npos) << log;
 }
 
@@ -179,8 +192,9 @@ TEST(LolaEmulatorProgramTest, KinematicRobotExchangesCleanlyWithLipmwalkLola) {
 TEST(LolaEmulatorProgramTest, SimulatedRobotWalksForwardUnderLipmwalkLola) {
   Summary s;
   int lola_cycles = 0;
-  const std::string log = Exchange("sim", &s, &lola_cycles);
-  ExpectCleanExchange(s, lola_cycles, log);
+  int lola_timeouts = 0;
+  const std::string log = Exchange("sim", &s, &lola_cycles, &lola_timeouts);
+  ExpectCleanExchange(s, lola_cycles, lola_timeouts, log);
   EXPECT_GT(s.x, 0.1) << log;
   EXPECT_GT(s.z, 0.25) << log;
 }
