@@ -563,38 +563,77 @@ struct WalkingEngine::Impl {
     }
   }
 
-  MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
-    const auto t_start = std::chrono::steady_clock::now();
-    AdvanceParamChange();
-    const double dt = params.cycle_time;
-    MotionOutput out;
-    WalkDebug& debug = out.debug;
-
-    // the request: checked at the boundary; an invalid one leaves the last valid one in force
+  // 0. Request (engine/request_check.h): the walk request checked at the boundary; an invalid one
+  // leaves the last valid one in force (non-finite or out of its fields' domains: kFaultRequest),
+  // a target beyond 100 m and steps beyond the step limits are clipped. Writes request_in_force,
+  // rejected_requests, debug->faults.
+  void CheckRequest(const WalkRequest& walk_request, WalkDebug* debug) {
     const engine::RequestVerdict verdict =
         engine::ValidateRequest(params.planner, walk_request, &request_in_force);
     if (verdict.error != engine::RequestError::kNone) {
-      debug.faults |= kFaultRequest;
+      debug->faults |= kFaultRequest;
       ++rejected_requests;
     }
+  }
 
-    // sense: check the frame, torso orientation, measured CoM
+  // What Sense measured in this cycle.
+  struct Sensed {
+    engine::CheckedSensors sensors;  // the checked frame (engine/sense.h)
+    double roll = 0.0;               // the torso's roll and pitch the engine uses [rad]
+    double pitch = 0.0;
+    engine::MeasuredCom measured;  // the CoM from the measured joints and the torso's tilt
+    bool measurement_ok = false;   // joints and IMU valid (else no correction in this cycle)
+  };
+
+  // 1. Sense: the frame checked (CheckFrame), the torso's roll and pitch (LoLA's angles, or the
+  // orientation filter: observer.orientation_source), the gyro's heading rate (its bias estimated
+  // standing and walking in place; standing, the rotation it still sees, the walk's last turn
+  // with the servos lagging, goes into the odometry), the measured CoM relative to each sole
+  // (section 3.1). Reads frame; writes orientation, gyro_yaw, X_WQ.theta (standing),
+  // debug->feet_measured and what CheckFrame writes.
+  Sensed Sense(const SensorFrame& frame, WalkDebug* debug) {
+    const double dt = params.cycle_time;
+    Sensed s{CheckFrame(frame), 0.0, 0.0, {}, false};
+    s.roll = s.sensors.torso_angles[0];
+    s.pitch = s.sensors.torso_angles[1];
+    if (params.observer.orientation_source == 1 && s.sensors.imu_valid) {
+      observer::UpdateOrientation(s.sensors.gyroscope, s.sensors.accelerometer, dt,
+                                  params.pendulum.gravity, params.observer.orientation_filter_gain,
+                                  &orientation);
+      s.roll = orientation.roll;
+      s.pitch = orientation.pitch;
+    }
+    if (params.observer.gyro_odometry) {
+      const double standing_turn =
+          observer::UpdateGyroYaw(s.sensors.gyroscope, s.roll, s.pitch, dt, s.sensors.imu_valid,
+                                  GyroMotionNow(), kGyroBias, &gyro_yaw);
+      if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
+    }
+    s.measured = engine::MeasureCom(model, s.sensors.q, s.roll, s.pitch);
+    debug->feet_measured = s.measured.X_LR;
+    s.measurement_ok = !(s.sensors.faults & (kFaultJointPosition | kFaultImu));
+    return s;
+  }
+
+  // The frame checked (engine/sense.h CheckSensorFrame) against the fallback: the last targets and
+  // the commanded torso tilt (on the first cycle the measured joints, the stand posture where they
+  // are not usable). A frame repeated bit for bit while walking is stale (kFrozenFrameRepeats,
+  // motion_output.h): the whole measurement is replaced by the model. Only the repeats while the
+  // robot walks and its targets move count (a frame frozen in the stand is caught once it walks;
+  // the last cycles of a stop phase move by less than an encoder step, body::kJointEncoderStep).
+  // Writes frame_repeats, frozen_frames, last_frame_time.
+  engine::CheckedSensors CheckFrame(const SensorFrame& frame) {
     engine::SensorFallback fallback;
     fallback.q = initialized ? last_q : FromLola(frame.joint_position);
     fallback.roll = commanded_roll;
     fallback.pitch = commanded_pitch;
     fallback.last_time = initialized ? last_frame_time : -1e300;
     if (!initialized) {
-      // a first frame without usable joints starts from the stand posture itself
       for (int i = 0; i < kNumJoints; ++i) {
         if (!std::isfinite(fallback.q[i])) fallback.q[i] = stand_q[i];
       }
     }
     engine::CheckedSensors sensors = engine::CheckSensorFrame(model, frame, fallback);
-    // a frame repeated bit for bit while walking is stale (kFrozenFrameRepeats, motion_output.h);
-    // only the repeats while the robot walks and its targets move count (a frame frozen in the
-    // stand is caught once it walks; the last cycles of a stop phase move by less than an
-    // encoder step, body::kJointEncoderStep)
     const int repeats = engine::CountFrameRepeats(frame, &frame_repeats);
     if (!initialized || walk_state == WalkState::kStanding ||
         !(target_motion > body::kJointEncoderStep)) {
@@ -604,37 +643,35 @@ struct WalkingEngine::Impl {
       ++frozen_frames;
     }
     if (!(sensors.faults & kFaultTime)) last_frame_time = frame.time;
-    double roll = sensors.torso_angles[0], pitch = sensors.torso_angles[1];
-    if (params.observer.orientation_source == 1 && sensors.imu_valid) {
-      observer::UpdateOrientation(sensors.gyroscope, sensors.accelerometer, dt,
-                                  params.pendulum.gravity, params.observer.orientation_filter_gain,
-                                  &orientation);
-      roll = orientation.roll;
-      pitch = orientation.pitch;
-    }
-    // the gyro's heading rate (its bias estimated standing and walking in place); standing, the
-    // rotation it still sees (the walk's last turn, the servos lagging) goes into the odometry
-    if (params.observer.gyro_odometry) {
-      const double standing_turn =
-          observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
-                                  GyroMotionNow(), kGyroBias, &gyro_yaw);
-      if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
-    }
-    const engine::MeasuredCom measured = engine::MeasureCom(model, sensors.q, roll, pitch);
-    debug.feet_measured = measured.X_LR;
-    const bool measurement_ok = !(sensors.faults & (kFaultJointPosition | kFaultImu));
+    return sensors;
+  }
 
-    if (!initialized) {
-      initialized = true;
-      // the targets never leave the joint limits, from the first cycle: a measured posture
-      // beyond them (the check accepts 0.2 rad past a limit) starts from the nearest limit
-      initial_q = sensors.q;
-      body::ClampToLimits(model, &initial_q);
-      blend = 0.0;
-      last_q = initial_q;
-      last_output = ToLola(initial_q);
-    }
+  // The first cycle: the walk starts from the measured posture q, within the joint limits from
+  // the first cycle on (a measured posture beyond them, which the check accepts up to 0.2 rad past
+  // a limit, starts from the nearest limit). Writes initialized, initial_q, blend, last_q,
+  // last_output.
+  void StartFromMeasuredPosture(const JointArray& q) {
+    initialized = true;
+    initial_q = q;
+    body::ClampToLimits(model, &initial_q);
+    blend = 0.0;
+    last_q = initial_q;
+    last_output = ToLola(initial_q);
+  }
 
+  MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
+    const auto t_start = std::chrono::steady_clock::now();
+    AdvanceParamChange();
+    const double dt = params.cycle_time;
+    MotionOutput out;
+    WalkDebug& debug = out.debug;
+    CheckRequest(walk_request, &debug);
+    const Sensed sensed = Sense(frame, &debug);
+    if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
+    const engine::CheckedSensors& sensors = sensed.sensors;
+    const double roll = sensed.roll, pitch = sensed.pitch;
+    const engine::MeasuredCom& measured = sensed.measured;
+    const bool measurement_ok = sensed.measurement_ok;
     // the request, latched in the odometry frame
     planner::LatchRequest(request_in_force, RobotFrame(), &request);
     // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h;
