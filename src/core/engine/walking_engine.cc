@@ -659,6 +659,198 @@ struct WalkingEngine::Impl {
     last_output = ToLola(initial_q);
   }
 
+  // The request in force latched in the odometry frame (planner::LatchRequest), and walking
+  // straight in the speed mode its heading held on the odometry's (heading_hold.h; closed loop
+  // only: open loop is the model alone, no gyro feedback). Reads request_in_force and the robot's
+  // frame (after Sense's standing turn); writes request, heading_hold.
+  void TakeRequest() {
+    planner::LatchRequest(request_in_force, RobotFrame(), &request);
+    request.speed.theta = odometry::HeadingHoldTurn(
+        params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
+        request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
+        request.speed, RobotFrame().theta, &heading_hold);
+  }
+
+  // Beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation; true while
+  // a push's deviation lasts (and gate_hold after): the slow loop's estimates and the innovation
+  // bias hold. Writes push_gate.
+  bool PushGateHolds() {
+    return engine::UpdatePushGate(params.reaction,
+                                  reaction.have_last ? reaction.e : Eigen::Vector2d::Zero(),
+                                  params.cycle_time, &push_gate);
+  }
+
+  // 2. Observe, the model's part (the prediction of eq. 12): the in-sync phase one cycle on.
+  // Standing, a walk starts when the request wants one (StartWalkIfWanted); walking, the in-sync
+  // phase's time advances by the cycle, the queue hands over at its support change (HandOver) and
+  // the robot comes to rest at the stop phase's end (ComeToRest). Reads s (the measured step at a
+  // support change), push_hold; writes queue, walk_state and what those write.
+  void AdvancePhase(const Sensed& s, bool push_hold) {
+    if (walk_state == WalkState::kStanding) {
+      StartWalkIfWanted();
+      return;
+    }
+    pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    ph.t += params.cycle_time;
+    if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
+      HandOver(s, push_hold);
+    } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
+      ComeToRest();
+    }
+    if (queue.count > 0) SetWalkState();
+  }
+
+  // Standing (blended into the stand): a start phase when the request wants a walk, its first
+  // swing leg from the request. Writes planner, queue, walk_state, gyro_yaw, phase_id.
+  void StartWalkIfWanted() {
+    if (blend >= 1.0 && planner::WantsToWalk(params.planner, request, RobotFrame())) {
+      const SupportLeg first_swing = planner::FirstSwingLeg(request, RobotFrame());
+      planner = planner::PlannerState{};
+      if (engine::StartWalk(params, first_swing, stand_com, NominalDuration(), &queue)) {
+        walk_state = WalkState::kStarting;
+        observer::StartGyroStep(&gyro_yaw);
+        ++phase_id;
+      }
+    }
+  }
+
+  // The in-sync phase's support change: the slow loop's ratios sampled (UpdateSlowRatios; not
+  // while the push gate holds), the executed step (ExecutedStep: commanded or measured) moves
+  // X_WQ, the queue shifts and the new in-sync phase starts at its begin plus the overshoot.
+  // Writes the ratios, sideways_T_landing, X_WQ, cov_WQ, gyro_yaw, queue, planned_duration,
+  // phase_id.
+  void HandOver(const Sensed& s, bool push_hold) {
+    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    const double overshoot = ph.t - ph.t_e;
+    UpdateSlowRatios(queue.slot[0], s.measured.X_LR, s.measurement_ok && !push_hold);
+    sideways_T_landing = sideways_T_next;
+    X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], s.measured.X_LR, s.measurement_ok));
+    engine::ShiftQueue(&queue);
+    queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
+    planned_duration = queue.slot[0].pendulum.t_e - queue.slot[0].pendulum.t_b;
+    ++phase_id;
+  }
+
+  // The stop phase's end: the robot stands where the stop phase left the CoM; the torso's turn
+  // over the stop phase (the feet stand: what the gyro saw is the last step's lagging turn) goes
+  // into the odometry (observer.gyro_odometry). Writes gyro_yaw, X_WQ.theta, stand_com, queue,
+  // walk_state, phase_id.
+  void ComeToRest() {
+    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    if (params.observer.gyro_odometry) {
+      const observer::GyroStep gyro =
+          observer::TakeGyroStep(params.cycle_time, kGyroBias, &gyro_yaw);
+      if (gyro.valid && std::abs(gyro.yaw) <= odometry::kMaxGyroDeviation) {
+        X_WQ.theta = WrapAngle(X_WQ.theta + gyro.yaw);
+      }
+    }
+    stand_com = engine::EvalCom(ph, ph.t_e).p_QC;
+    queue.count = 0;
+    walk_state = WalkState::kStanding;
+    ++phase_id;
+  }
+
+  // The walk state of the in-sync phase's type. Writes walk_state.
+  void SetWalkState() {
+    switch (queue.slot[0].pendulum.type) {
+      case PhaseType::kStart:
+        walk_state = WalkState::kStarting;
+        break;
+      case PhaseType::kWalk:
+        walk_state = WalkState::kWalking;
+        break;
+      case PhaseType::kStop:
+        walk_state = WalkState::kStopping;
+        break;
+    }
+  }
+
+  // What Observe found, for Correct.
+  struct Observation {
+    double u = 0.0;               // progress of the in-sync phase (0 standing)
+    pendulum::ComState expected;  // the in-sync pendulum's CoM (eq. 10)
+    Eigen::Vector2d innovation = Eigen::Vector2d::Zero();  // for the Kalman step [m]
+    bool correct = false;                                  // the correction runs in this cycle
+  };
+
+  // 2. Observe: the measured CoM in the in-sync walking frame Q(u) against the in-sync pendulum's
+  // (eq. 10); the innovation is their difference less the bias estimate (UpdateOffsets), clipped
+  // to observer.max_error. The correction runs in the walk phases of the closed loop with a valid
+  // measurement, until the commanded time passes the support change. Standing: the resting CoM
+  // and the CoM measured from the left sole. Reads s, queue; writes debug's com_expected,
+  // com_measured, com_estimated, com_innovation and what UpdateOffsets writes.
+  Observation Observe(const Sensed& s, bool push_hold, WalkDebug* debug) {
+    Observation o;
+    if (queue.count == 0) {
+      debug->com_expected = ToArray(stand_com);
+      debug->com_measured = ToArray(engine::SupportSolePoint(params, SupportLeg::kLeft) +
+                                    s.measured.p_SC[0].head<2>());
+      debug->com_estimated = debug->com_expected;
+      return o;
+    }
+    const engine::PhaseSlot& s0 = queue.slot[0];
+    o.u = engine::PhaseProgress(s0.pendulum, s0.pendulum.t);
+    o.expected = engine::EvalCom(s0.pendulum, s0.pendulum.t);
+    const int side = s0.pendulum.support == SupportLeg::kRight ? 1 : 0;
+    const Eigen::Vector2d c = engine::SupportSolePoint(params, s0.pendulum.support);
+    const double alpha = engine::FrameRotation(s0.feet.step.theta, o.u);
+    // the support sole sits at R(α) c with yaw α in Q(u) (gait_geometry.h)
+    const Eigen::Vector2d x_m = Eigen::Rotation2Dd(alpha) * (c + s.measured.p_SC[side].head<2>());
+    const Eigen::Vector2d raw = x_m - o.expected.p_QC;
+    const bool walk = s0.pendulum.type == PhaseType::kWalk;
+    UpdateOffsets(raw, walk && s.measurement_ok && !push_hold);
+    const double tau = params.observer.bias_time_constant;
+    const double e = params.observer.max_error;
+    o.innovation =
+        (raw - (tau > 0.0 ? innovation_bias : Eigen::Vector2d::Zero())).cwiseMax(-e).cwiseMin(e);
+    debug->com_innovation = ToArray(o.innovation);
+    debug->com_expected = ToArray(o.expected.p_QC);
+    debug->com_measured = ToArray(x_m);
+    debug->com_estimated = debug->com_expected;
+    const bool commanded_crossed = s0.pendulum.t + params.observer.delay >= s0.pendulum.t_e;
+    o.correct = params.observer.enabled && s.measurement_ok && walk && queue.count >= 2 &&
+                !commanded_crossed;
+    return o;
+  }
+
+  // Beyond the paper, from the raw error x_m − x_e of a valid walk-phase measurement (`sample`;
+  // none while the push gate holds): the innovation's bias estimate (observer.bias_time_constant:
+  // the constant part of the error is a bias, not a motion to correct) and the slow loop's
+  // persistent CoM offset, which the commanded CoM absorbs (slow_loop.h). Writes innovation_bias,
+  // com_offset.
+  void UpdateOffsets(const Eigen::Vector2d& raw, bool sample) {
+    const double dt = params.cycle_time;
+    const double tau = params.observer.bias_time_constant;
+    if (tau > 0.0 && sample) innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
+    if (params.observer.enabled && sample) {
+      observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
+                                params.observer.max_offset, &com_offset);
+    }
+  }
+
+  // 3. Correct, beyond the paper: the fast loop, a capture step within the running swing
+  // (push_reaction.h), from this cycle's measured deviation e = x_m − x_e − bias. Reads debug's
+  // com_measured and com_expected; writes queue, reaction.
+  void FastLoop(bool measurement_ok, const WalkDebug& debug) {
+    if (!params.observer.enabled || queue.count == 0) return;
+    const Eigen::Vector2d bias =
+        params.observer.bias_time_constant > 0.0 ? innovation_bias : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d e(debug.com_measured[0] - debug.com_expected[0] - bias.x(),
+                            debug.com_measured[1] - debug.com_expected[1] - bias.y());
+    engine::ReactToPush(params, e, measurement_ok, phase_id, &queue, &reaction);
+  }
+
+  // 4. Plan: once the commanded time passes the in-sync phase's support change, slot 1 is being
+  // commanded and the phase after it (slot 2, where slot 1's swing foot lands) is needed
+  // (PlanAhead). Writes queue, planner, request and what PlanAhead writes.
+  void PlanWhenDue() {
+    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+    if (queue.count == 2 && p0.type != PhaseType::kStop && p0.t + params.observer.delay >= p0.t_e &&
+        queue.slot[1].pendulum.type != PhaseType::kStop) {
+      PlanAhead();
+    }
+  }
+
   MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
     const auto t_start = std::chrono::steady_clock::now();
     AdvanceParamChange();
@@ -670,132 +862,16 @@ struct WalkingEngine::Impl {
     if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
     const engine::CheckedSensors& sensors = sensed.sensors;
     const double roll = sensed.roll, pitch = sensed.pitch;
-    const engine::MeasuredCom& measured = sensed.measured;
     const bool measurement_ok = sensed.measurement_ok;
-    // the request, latched in the odometry frame
-    planner::LatchRequest(request_in_force, RobotFrame(), &request);
-    // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h;
-    // closed loop only: open loop is the model alone, no gyro feedback)
-    request.speed.theta = odometry::HeadingHoldTurn(
-        params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
-        request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
-        request.speed, RobotFrame().theta, &heading_hold);
-
-    // beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation
-    const bool push_hold = engine::UpdatePushGate(
-        params.reaction, reaction.have_last ? reaction.e : Eigen::Vector2d::Zero(), dt, &push_gate);
-
-    // advance the in-sync phase; hand over at the support change
-    if (walk_state == WalkState::kStanding) {
-      if (blend >= 1.0 && planner::WantsToWalk(params.planner, request, RobotFrame())) {
-        const SupportLeg first_swing = planner::FirstSwingLeg(request, RobotFrame());
-        planner = planner::PlannerState{};
-        if (engine::StartWalk(params, first_swing, stand_com, NominalDuration(), &queue)) {
-          walk_state = WalkState::kStarting;
-          observer::StartGyroStep(&gyro_yaw);
-          ++phase_id;
-        }
-      }
-    } else {
-      pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
-      ph.t += dt;
-      if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
-        const double overshoot = ph.t - ph.t_e;
-        UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok && !push_hold);
-        sideways_T_landing = sideways_T_next;
-        X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
-        engine::ShiftQueue(&queue);
-        queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
-        planned_duration = queue.slot[0].pendulum.t_e - queue.slot[0].pendulum.t_b;
-        ++phase_id;
-      } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
-        // at rest: stand where the stop phase left the CoM; the torso's turn over the stop phase
-        // (the feet stand: what the gyro saw is the last step's lagging turn) into the odometry
-        if (params.observer.gyro_odometry) {
-          const observer::GyroStep gyro = observer::TakeGyroStep(dt, kGyroBias, &gyro_yaw);
-          if (gyro.valid && std::abs(gyro.yaw) <= odometry::kMaxGyroDeviation) {
-            X_WQ.theta = WrapAngle(X_WQ.theta + gyro.yaw);
-          }
-        }
-        stand_com = engine::EvalCom(ph, ph.t_e).p_QC;
-        queue.count = 0;
-        walk_state = WalkState::kStanding;
-        ++phase_id;
-      }
-      if (queue.count > 0) {
-        switch (queue.slot[0].pendulum.type) {
-          case PhaseType::kStart:
-            walk_state = WalkState::kStarting;
-            break;
-          case PhaseType::kWalk:
-            walk_state = WalkState::kWalking;
-            break;
-          case PhaseType::kStop:
-            walk_state = WalkState::kStopping;
-            break;
-        }
-      }
-    }
-
-    // observe and correct the in-sync phase
-    double u_obs = 0.0;
-    if (queue.count > 0) {
-      const engine::PhaseSlot& s0 = queue.slot[0];
-      u_obs = engine::PhaseProgress(s0.pendulum, s0.pendulum.t);
-      const pendulum::ComState expected = engine::EvalCom(s0.pendulum, s0.pendulum.t);
-      const int side = s0.pendulum.support == SupportLeg::kRight ? 1 : 0;
-      const Eigen::Vector2d c = engine::SupportSolePoint(params, s0.pendulum.support);
-      const double alpha = engine::FrameRotation(s0.feet.step.theta, u_obs);
-      // the support sole sits at R(α) c with yaw α in Q(u) (gait_geometry.h)
-      const Eigen::Vector2d x_m = Eigen::Rotation2Dd(alpha) * (c + measured.p_SC[side].head<2>());
-      // beyond the paper: the constant part of the error is a bias, not a motion to correct
-      const Eigen::Vector2d raw = x_m - expected.p_QC;
-      const double tau = params.observer.bias_time_constant;
-      if (tau > 0.0 && s0.pendulum.type == PhaseType::kWalk && measurement_ok && !push_hold) {
-        innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
-      }
-      // the slow loop: the persistent offset, which the commanded CoM absorbs (slow_loop.h)
-      if (params.observer.enabled && s0.pendulum.type == PhaseType::kWalk && measurement_ok &&
-          !push_hold) {
-        observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
-                                  params.observer.max_offset, &com_offset);
-      }
-      const double e = params.observer.max_error;
-      const Eigen::Vector2d innovation =
-          (raw - (tau > 0.0 ? innovation_bias : Eigen::Vector2d::Zero())).cwiseMax(-e).cwiseMin(e);
-      debug.com_innovation = ToArray(innovation);
-      debug.com_expected = ToArray(expected.p_QC);
-      debug.com_measured = ToArray(x_m);
-      debug.com_estimated = debug.com_expected;
-      const bool commanded_crossed = s0.pendulum.t + params.observer.delay >= s0.pendulum.t_e;
-      if (params.observer.enabled && measurement_ok && s0.pendulum.type == PhaseType::kWalk &&
-          queue.count >= 2 && !commanded_crossed) {
-        Correct(innovation, expected, &debug);
-      }
-    } else {
-      debug.com_expected = ToArray(stand_com);
-      debug.com_measured =
-          ToArray(engine::SupportSolePoint(params, SupportLeg::kLeft) + measured.p_SC[0].head<2>());
-      debug.com_estimated = debug.com_expected;
-    }
-
-    // beyond the paper: the fast loop, a capture step within the running swing (push_reaction.h)
-    if (params.observer.enabled && queue.count > 0) {
-      const Eigen::Vector2d bias =
-          params.observer.bias_time_constant > 0.0 ? innovation_bias : Eigen::Vector2d::Zero();
-      const Eigen::Vector2d e(debug.com_measured[0] - debug.com_expected[0] - bias.x(),
-                              debug.com_measured[1] - debug.com_expected[1] - bias.y());
-      engine::ReactToPush(params, e, measurement_ok, phase_id, &queue, &reaction);
-    }
-
-    // plan: once the commanded time passes the support change, the step after it is needed
+    TakeRequest();
+    const bool push_hold = PushGateHolds();
+    AdvancePhase(sensed, push_hold);
+    const Observation obs = Observe(sensed, push_hold, &debug);
+    if (obs.correct) Correct(obs.innovation, obs.expected, &debug);
+    FastLoop(sensed.measurement_ok, debug);
+    PlanWhenDue();
+    const double u_obs = obs.u;
     const double delay = params.observer.delay;
-    if (queue.count == 2 && queue.slot[0].pendulum.type != PhaseType::kStop &&
-        queue.slot[0].pendulum.t + delay >= queue.slot[0].pendulum.t_e &&
-        queue.slot[1].pendulum.type != PhaseType::kStop) {
-      PlanAhead();
-    }
-
     // control: the commanded CoM observer.delay ahead (eq. 21), the feet and the torso at that time
     engine::PostureTarget target;
     int commanded_id = phase_id;
