@@ -851,97 +851,129 @@ struct WalkingEngine::Impl {
     }
   }
 
-  MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
-    const auto t_start = std::chrono::steady_clock::now();
-    AdvanceParamChange();
-    const double dt = params.cycle_time;
-    MotionOutput out;
-    WalkDebug& debug = out.debug;
-    CheckRequest(walk_request, &debug);
-    const Sensed sensed = Sense(frame, &debug);
-    if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
-    const engine::CheckedSensors& sensors = sensed.sensors;
-    const double roll = sensed.roll, pitch = sensed.pitch;
-    const bool measurement_ok = sensed.measurement_ok;
-    TakeRequest();
-    const bool push_hold = PushGateHolds();
-    AdvancePhase(sensed, push_hold);
-    const Observation obs = Observe(sensed, push_hold, &debug);
-    if (obs.correct) Correct(obs.innovation, obs.expected, &debug);
-    FastLoop(sensed.measurement_ok, debug);
-    PlanWhenDue();
-    const double u_obs = obs.u;
-    const double delay = params.observer.delay;
-    // control: the commanded CoM observer.delay ahead (eq. 21), the feet and the torso at that time
+  // What Control commands: the posture target, and the phase it is in (phase_id + 1 once the
+  // commanded time has crossed the in-sync phase's support change, frame_shift the step into that
+  // phase's frame).
+  struct Command {
     engine::PostureTarget target;
-    int commanded_id = phase_id;
-    Eigen::Vector3d frame_shift = Eigen::Vector3d::Zero();  // step into the commanded frame
-    if (queue.count > 0) {
-      const engine::PhaseSlot& s0 = queue.slot[0];
-      const engine::PhaseSlot& s1 = queue.slot[queue.count >= 2 ? 1 : 0];
-      const pendulum::ComState predicted = pendulum::PredictCom(s0.pendulum, s1.pendulum, delay);
-      debug.com_target = ToArray(predicted.p_QC);
-      const double tau = s0.pendulum.t + delay;
-      const bool crossed =
-          s0.pendulum.type != PhaseType::kStop && tau >= s0.pendulum.t_e && queue.count >= 2;
-      const engine::PhaseSlot& sc = crossed ? s1 : s0;
-      const double tau_c = crossed ? s1.pendulum.t_b + (tau - s0.pendulum.t_e) : tau;
-      const Eigen::Vector2d p_C =
-          predicted.p_QC - (crossed ? s1.pendulum.s : Eigen::Vector2d::Zero());
-      const double u = engine::PhaseProgress(sc.pendulum, tau_c);
-      const engine::FeetPoses feet = engine::CalcFeetPoses(params, sc.feet, u);
-      target.left = feet.left;
-      target.right = feet.right;
-      const double lift = sc.pendulum.type == PhaseType::kWalk ? engine::LiftProfile(u) : 0.0;
-      target.p_FC = {p_C.x(), p_C.y(),
-                     params.stance.com_height + params.body_motion.com_lift * lift};
-      if (crossed) {
-        commanded_id = phase_id + 1;
-        frame_shift << s1.pendulum.s.x(), s1.pendulum.s.y(), 0.0;
-      }
-    } else {
-      // stand: the resting CoM drifts back to the stand frame's origin (midway between the feet,
-      // pendulum.pivot_x ahead of the soles' origins)
-      const double max_move = kStandRecentreSpeed * dt;
-      stand_com -= stand_com.cwiseMax(-max_move).cwiseMin(max_move);
-      // the slow loop's offset fades the same way: the stand is the stand posture
-      com_offset.offset -= com_offset.offset.cwiseMax(-max_move).cwiseMin(max_move);
-      engine::PhaseFeet feet;  // both feet down where the stand frame puts them
-      feet.swing = false;
-      const engine::FeetPoses poses = engine::CalcFeetPoses(params, feet, 0.0);
-      target.left = poses.left;
-      target.right = poses.right;
-      target.p_FC = {stand_com.x(), stand_com.y(), params.stance.com_height};
-      debug.com_target = ToArray(stand_com);
-    }
-    // the slow loop: the commanded CoM absorbs the persistent offset (zero when off)
-    target.p_FC.x() -= com_offset.offset.x();
-    target.p_FC.y() -= com_offset.offset.y();
-    // the slow loop's heat relief: a hot knee gets a higher stance (slow_loop.h; zero when off)
-    const ObserverParams& ob = params.observer;
-    observer::UpdateHeatRelief(ob.enabled ? observer::HottestKnee(frame.joint_temperature)
-                                          : std::numeric_limits<double>::quiet_NaN(),
-                               dt, ob.heat_relief_start_c, ob.heat_relief_full_c,
-                               ob.heat_relief_height, &heat_relief);
-    target.p_FC.z() += heat_relief.raise_m;
-    target.torso_yaw = 0.5 * (target.left.yaw + target.right.yaw);
-    target.torso_pitch = params.stance.torso_pitch;
-    target.torso_roll = engine::CalcTorsoRoll(params.body_motion, target);
-    target.arm_swing =
-        params.body_motion.arm_swing_per_step * 0.5 * (target.right.x - target.left.x);
-    UpdateUpperBody(target.arm_swing);
-    target.has_upper_body = true;
-    target.upper_body = upper_q;
+    int phase_id = 0;
+    Eigen::Vector3d frame_shift = Eigen::Vector3d::Zero();  // [m]
+  };
 
-    // act: CoM placement and leg IK (warm-started from the last cycle, moved into this frame)
-    if (commanded_id != commanded_phase_id) {
-      if (commanded_id == commanded_phase_id + 1) {
-        p_FT -= frame_shift;  // the new commanded frame sits at its step in the old one
+  // 5. Control: the commanded CoM, the feet and the torso observer.delay ahead of the in-sync
+  // phase (CommandWalk) or the stand (CommandStand), then what every posture gets (CommandBody).
+  // Reads the frame's joint temperatures (the heat relief); writes debug->com_target and what the
+  // three write.
+  Command Control(const LolaJointArray& joint_temperature, WalkDebug* debug) {
+    Command c;
+    c.phase_id = phase_id;
+    if (queue.count > 0) {
+      CommandWalk(&c, debug);
+    } else {
+      CommandStand(&c.target, debug);
+    }
+    CommandBody(joint_temperature, &c.target);
+    return c;
+  }
+
+  // The walk's command (eq. 21): the CoM observer.delay ahead, crossing into slot 1 once the
+  // commanded time passes the support change (then in slot 1's frame), the feet at that time
+  // (gait_geometry.h, swing_trajectory.h: raised-cosine move and lift) and the CoM's lift with
+  // the swing. Reads queue; writes *c, debug->com_target.
+  void CommandWalk(Command* c, WalkDebug* debug) const {
+    const double delay = params.observer.delay;
+    const engine::PhaseSlot& s0 = queue.slot[0];
+    const engine::PhaseSlot& s1 = queue.slot[queue.count >= 2 ? 1 : 0];
+    const pendulum::ComState predicted = pendulum::PredictCom(s0.pendulum, s1.pendulum, delay);
+    debug->com_target = ToArray(predicted.p_QC);
+    const double tau = s0.pendulum.t + delay;
+    const bool crossed =
+        s0.pendulum.type != PhaseType::kStop && tau >= s0.pendulum.t_e && queue.count >= 2;
+    const engine::PhaseSlot& sc = crossed ? s1 : s0;
+    const double tau_c = crossed ? s1.pendulum.t_b + (tau - s0.pendulum.t_e) : tau;
+    const Eigen::Vector2d p_C =
+        predicted.p_QC - (crossed ? s1.pendulum.s : Eigen::Vector2d::Zero());
+    const double u = engine::PhaseProgress(sc.pendulum, tau_c);
+    const engine::FeetPoses feet = engine::CalcFeetPoses(params, sc.feet, u);
+    engine::PostureTarget& target = c->target;
+    target.left = feet.left;
+    target.right = feet.right;
+    const double lift = sc.pendulum.type == PhaseType::kWalk ? engine::LiftProfile(u) : 0.0;
+    target.p_FC = {p_C.x(), p_C.y(), params.stance.com_height + params.body_motion.com_lift * lift};
+    if (crossed) {
+      c->phase_id = phase_id + 1;
+      c->frame_shift << s1.pendulum.s.x(), s1.pendulum.s.y(), 0.0;
+    }
+  }
+
+  // The stand's command: both feet down where the stand frame puts them, the resting CoM drifting
+  // back to the stand frame's origin (midway between the feet, pendulum.pivot_x ahead of the
+  // soles' origins) and the slow loop's offset fading the same way (the stand is the stand
+  // posture). Writes stand_com, com_offset, *target, debug->com_target.
+  void CommandStand(engine::PostureTarget* target, WalkDebug* debug) {
+    const double max_move = kStandRecentreSpeed * params.cycle_time;
+    stand_com -= stand_com.cwiseMax(-max_move).cwiseMin(max_move);
+    com_offset.offset -= com_offset.offset.cwiseMax(-max_move).cwiseMin(max_move);
+    engine::PhaseFeet feet;
+    feet.swing = false;
+    const engine::FeetPoses poses = engine::CalcFeetPoses(params, feet, 0.0);
+    target->left = poses.left;
+    target->right = poses.right;
+    target->p_FC = {stand_com.x(), stand_com.y(), params.stance.com_height};
+    debug->com_target = ToArray(stand_com);
+  }
+
+  // What every posture gets: the slow loop's CoM offset absorbed and its heat relief (a hot knee
+  // gets a higher stance; slow_loop.h; both zero when off), the torso's yaw (the feet's mean),
+  // pitch and roll (section 4: tied to the lateral CoM offset), the arm swing, the head and the
+  // arms (UpdateUpperBody). Writes heat_relief, upper_q, upper_follows_own, *target.
+  void CommandBody(const LolaJointArray& joint_temperature, engine::PostureTarget* target) {
+    const ObserverParams& ob = params.observer;
+    target->p_FC.x() -= com_offset.offset.x();
+    target->p_FC.y() -= com_offset.offset.y();
+    observer::UpdateHeatRelief(ob.enabled ? observer::HottestKnee(joint_temperature)
+                                          : std::numeric_limits<double>::quiet_NaN(),
+                               params.cycle_time, ob.heat_relief_start_c, ob.heat_relief_full_c,
+                               ob.heat_relief_height, &heat_relief);
+    target->p_FC.z() += heat_relief.raise_m;
+    target->torso_yaw = 0.5 * (target->left.yaw + target->right.yaw);
+    target->torso_pitch = params.stance.torso_pitch;
+    target->torso_roll = engine::CalcTorsoRoll(params.body_motion, *target);
+    target->arm_swing =
+        params.body_motion.arm_swing_per_step * 0.5 * (target->right.x - target->left.x);
+    UpdateUpperBody(target->arm_swing);
+    target->has_upper_body = true;
+    target->upper_body = upper_q;
+  }
+
+  // 6. Act: the joint angles that put the whole-body CoM on the target (PlaceCom), the closed
+  // loop's feedback into the joints (AddJointFeedback), the motors' speed limit
+  // (LimitJointRates), the first second's blend from the measured posture (BlendIntoOutput).
+  // Writes commanded_roll, commanded_pitch, out->joint_target, out->stiffness and what the four
+  // write.
+  void Act(const engine::CheckedSensors& sensors, const Command& c, MotionOutput* out) {
+    JointArray q = PlaceCom(c, &out->debug);
+    AddJointFeedback(sensors, &q);
+    LimitJointRates(&q, &out->debug);
+    commanded_roll = c.target.torso_roll;
+    commanded_pitch = c.target.torso_pitch;
+    BlendIntoOutput(q, out);
+  }
+
+  // The CoM placement and leg IK (posture.h, com_placement.h, leg_ik.h), warm-started from the
+  // last joint targets and the last torso position, moved into this cycle's commanded frame (cold
+  // after a jump by more than one phase). Writes p_FT, p_FT_valid, commanded_phase_id,
+  // debug->faults (kFaultIkUnreachable).
+  JointArray PlaceCom(const Command& c, WalkDebug* debug) {
+    if (c.phase_id != commanded_phase_id) {
+      if (c.phase_id == commanded_phase_id + 1) {
+        p_FT -= c.frame_shift;  // the new commanded frame sits at its step in the old one
       } else {
         p_FT_valid = false;
       }
-      commanded_phase_id = commanded_id;
+      commanded_phase_id = c.phase_id;
     }
+    const engine::PostureTarget& target = c.target;
     if (!p_FT_valid) {
       p_FT = body::ColdStartTorsoPosition(
           model, target.p_FC,
@@ -951,80 +983,103 @@ struct WalkingEngine::Impl {
     JointArray q = last_q;
     const body::ComPlacementResult placed =
         engine::SolvePosture(model, params.stance, target, &p_FT, &q);
-    if (placed.ik_status == body::IkStatus::kUnreachable) debug.faults |= kFaultIkUnreachable;
+    if (placed.ik_status == body::IkStatus::kUnreachable) debug->faults |= kFaultIkUnreachable;
+    return q;
+  }
 
-    // beyond the paper: torso rate feedback into the support ankle (part of the closed loop:
-    // observer.enabled = false is the model alone, without any sensor feedback)
-    if (params.observer.enabled && sensors.imu_valid && queue.count > 0 &&
-        (params.observer.gyro_ankle_pitch_gain != 0.0 ||
-         params.observer.gyro_ankle_roll_gain != 0.0)) {
-      const bool left = queue.slot[0].pendulum.support != SupportLeg::kRight;
+  // Beyond the paper, the closed loop's feedback into the joints (observer.enabled = false is the
+  // model alone, without any sensor feedback): the torso's rate into the support ankle
+  // (observer.gyro_ankle_*_gain) and the fast loop's hip strategy (push_reaction.h). Writes *q,
+  // reaction.
+  void AddJointFeedback(const engine::CheckedSensors& sensors, JointArray* q) {
+    const ObserverParams& ob = params.observer;
+    if (!ob.enabled || queue.count == 0) return;
+    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+    if (sensors.imu_valid && (ob.gyro_ankle_pitch_gain != 0.0 || ob.gyro_ankle_roll_gain != 0.0)) {
+      const bool left = p0.support != SupportLeg::kRight;
       const Joint ap = left ? Joint::kLAnklePitch : Joint::kRAnklePitch;
       const Joint ar = left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll;
-      q[Index(ap)] += params.observer.gyro_ankle_pitch_gain * sensors.gyroscope[1];
-      q[Index(ar)] += params.observer.gyro_ankle_roll_gain * sensors.gyroscope[0];
-      body::ClampToLimits(model, &q);
+      (*q)[Index(ap)] += ob.gyro_ankle_pitch_gain * sensors.gyroscope[1];
+      (*q)[Index(ar)] += ob.gyro_ankle_roll_gain * sensors.gyroscope[0];
+      body::ClampToLimits(model, q);
     }
-    // beyond the paper: the fast loop's hip strategy (push_reaction.h)
-    if (params.observer.enabled && queue.count > 0 && params.reaction.hip_roll_gain != 0.0) {
-      const double hip = engine::HipRollOffset(
-          params.reaction, engine::SideSign(queue.slot[0].pendulum.support), sensors.gyroscope[0],
-          sensors.imu_valid && queue.slot[0].pendulum.type == PhaseType::kWalk, &reaction);
-      q[Index(Joint::kLHipRoll)] += hip;
-      q[Index(Joint::kRHipRoll)] += hip;
-      body::ClampToLimits(model, &q);
+    if (params.reaction.hip_roll_gain != 0.0) {
+      const double hip =
+          engine::HipRollOffset(params.reaction, engine::SideSign(p0.support), sensors.gyroscope[0],
+                                sensors.imu_valid && p0.type == PhaseType::kWalk, &reaction);
+      (*q)[Index(Joint::kLHipRoll)] += hip;
+      (*q)[Index(Joint::kRHipRoll)] += hip;
+      body::ClampToLimits(model, q);
     }
-    // safety: no joint target moves faster than its motor's no-load speed
+  }
+
+  // Safety: no joint target moves faster than its motor's no-load speed (kFaultRateLimited when it
+  // slows one); the shared HipYawPitch is one joint. Writes *q, last_q, debug's
+  // rate_limited_joints and faults.
+  void LimitJointRates(JointArray* q, WalkDebug* debug) {
+    JointArray& qa = *q;
     std::uint32_t limited = 0;
     for (int i = 0; i < kNumJoints; ++i) {
       const double step = max_joint_step[i];
-      const double d = q[i] - last_q[i];
+      const double d = qa[i] - last_q[i];
       if (std::abs(d) > step) {
-        q[i] = last_q[i] + (d > 0.0 ? step : -step);
+        qa[i] = last_q[i] + (d > 0.0 ? step : -step);
         ++limited;
       }
     }
-    q[Index(Joint::kRHipYawPitch)] = q[Index(Joint::kLHipYawPitch)];
-    debug.rate_limited_joints = limited;
-    if (limited > 0) debug.faults |= kFaultRateLimited;
-    last_q = q;
-    commanded_roll = target.torso_roll;
-    commanded_pitch = target.torso_pitch;
+    qa[Index(Joint::kRHipYawPitch)] = qa[Index(Joint::kLHipYawPitch)];
+    debug->rate_limited_joints = limited;
+    if (limited > 0) debug->faults |= kFaultRateLimited;
+    last_q = qa;
+  }
 
-    // the first second blends from the measured posture
+  // The joint targets that go out: the first second blends from the measured posture
+  // (kInitialBlendDuration), within the joint limits; the stiffness per group. Writes blend,
+  // out->joint_target, out->stiffness.
+  void BlendIntoOutput(const JointArray& q, MotionOutput* out) {
     JointArray q_out = q;
     if (blend < 1.0) {
-      blend = std::min(1.0, blend + dt / kInitialBlendDuration);
+      blend = std::min(1.0, blend + params.cycle_time / kInitialBlendDuration);
       const double b = engine::Blend(blend);
       for (int i = 0; i < kNumJoints; ++i) q_out[i] = initial_q[i] + b * (q[i] - initial_q[i]);
     }
     body::ClampToLimits(model, &q_out);  // a no-op but for rounding: the targets are within
-    out.joint_target = ToLola(q_out);
-    out.stiffness = stiffness;
+    out->joint_target = ToLola(q_out);
+    out->stiffness = stiffness;
+  }
 
-    // odometry from the executed steps, its covariance and the upcoming odometry
+  // The odometry from the executed steps: the robot's frame now, its motion since the last cycle,
+  // the covariances and the upcoming odometry (WriteOdometryModel). Writes odometry and out's
+  // odometry fields.
+  void WriteOdometry(MotionOutput* out) {
     const Pose2 X_WR = RobotFrame();
-    out.odometry_delta = Compose(Inverse(odometry), X_WR);
+    out->odometry_delta = Compose(Inverse(odometry), X_WR);
     odometry = X_WR;
-    out.odometry = odometry;
-    WriteOdometryModel(&out);
+    out->odometry = odometry;
+    WriteOdometryModel(out);
+  }
 
-    // the rest of the output
-    out.state = walk_state;
-    out.phase = u_obs;
+  // The rest of the output: the walk state, the in-sync phase's progress u, the stability class
+  // (stability.h: the torso's tilt and the CoM's error), whether another motion may take over,
+  // the in-sync pendulum's debug values, the sensor fault bits and the planning failures. Writes
+  // *out.
+  void WriteStatus(const Sensed& s, double u, MotionOutput* out) const {
+    WalkDebug& debug = out->debug;
+    out->state = walk_state;
+    out->phase = u;
     engine::StabilityInput balance;
-    balance.imu_valid = sensors.imu_valid && !(sensors.faults & kFaultImu);
-    balance.roll = roll;
-    balance.pitch = pitch;
+    balance.imu_valid = s.sensors.imu_valid && !(s.sensors.faults & kFaultImu);
+    balance.roll = s.roll;
+    balance.pitch = s.pitch;
     balance.pitch_held = params.stance.torso_pitch;
-    balance.joints_valid = measurement_ok;
+    balance.joints_valid = s.measurement_ok;
     balance.com_error = Eigen::Vector2d(debug.com_measured[0] - debug.com_expected[0],
                                         debug.com_measured[1] - debug.com_expected[1]);
-    out.stability = engine::ClassifyStability(balance);
-    out.leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
+    out->stability = engine::ClassifyStability(balance);
+    out->leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
     if (queue.count > 0) {
       const engine::PhaseSlot& s0 = queue.slot[0];
-      out.support_leg =
+      out->support_leg =
           s0.pendulum.type == PhaseType::kWalk ? s0.pendulum.support : SupportLeg::kBoth;
       debug.pivot = ToArray(s0.pendulum.r);
       debug.x0 = ToArray(s0.pendulum.x0);
@@ -1035,19 +1090,25 @@ struct WalkingEngine::Impl {
       debug.step = s0.feet.step;
       debug.next_step = s0.feet.next_step;
     }
-    debug.faults |= sensors.faults;
+    debug.faults |= s.sensors.faults;
     debug.planning_failures = static_cast<std::uint32_t>(queue.planning_failures);
+  }
 
-    // the last guard: nothing non-finite ever leaves the engine (no known input gets here)
-    if (!IsFinite(out) || !IsFinite(planner.speed) || !IsFinite(X_WQ)) {
-      GuardNonFinite(&out);
+  // The last guard: nothing non-finite ever leaves the engine (no known input gets here;
+  // GuardNonFinite), else these targets are the last good ones; then the counters and the cycle's
+  // cost since t_start. Writes target_motion, last_output, last_odometry, fault_count, debug's
+  // counters and cycle_cost_us.
+  void Guard(std::chrono::steady_clock::time_point t_start, MotionOutput* out) {
+    WalkDebug& debug = out->debug;
+    if (!IsFinite(*out) || !IsFinite(planner.speed) || !IsFinite(X_WQ)) {
+      GuardNonFinite(out);
     } else {
       target_motion = 0.0;
       for (int j = 0; j < kNumLolaJoints; ++j) {
-        target_motion = std::max(target_motion, std::abs(out.joint_target[j] - last_output[j]));
+        target_motion = std::max(target_motion, std::abs(out->joint_target[j] - last_output[j]));
       }
-      last_output = out.joint_target;
-      last_odometry = out.odometry;
+      last_output = out->joint_target;
+      last_odometry = out->odometry;
     }
     if (debug.faults != kFaultNone) ++fault_count;
     debug.fault_count = fault_count;
@@ -1057,6 +1118,30 @@ struct WalkingEngine::Impl {
     debug.cycle_cost_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_start)
             .count();
+  }
+
+  // One cycle (doc/engine.md "One cycle"): a waiting parameter change, then the stages in order
+  // (0 request, 1 sense, 2 observe, 3 correct, 4 plan, 5 control, 6 act), then the output and its
+  // last guard. Allocation-free, no I/O, no exceptions.
+  MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
+    const auto t_start = std::chrono::steady_clock::now();
+    AdvanceParamChange();
+    MotionOutput out;
+    CheckRequest(walk_request, &out.debug);
+    const Sensed sensed = Sense(frame, &out.debug);
+    if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
+    TakeRequest();
+    const bool push_hold = PushGateHolds();
+    AdvancePhase(sensed, push_hold);
+    const Observation obs = Observe(sensed, push_hold, &out.debug);
+    if (obs.correct) Correct(obs.innovation, obs.expected, &out.debug);
+    FastLoop(sensed.measurement_ok, out.debug);
+    PlanWhenDue();
+    const Command command = Control(frame.joint_temperature, &out.debug);
+    Act(sensed.sensors, command, &out);
+    WriteOdometry(&out);
+    WriteStatus(sensed, obs.u, &out);
+    Guard(t_start, &out);
     return out;
   }
 
