@@ -578,40 +578,37 @@ struct WalkingEngine::Impl {
 
   // What Sense measured in this cycle.
   struct Sensed {
-    engine::CheckedSensors sensors;  // the checked frame (engine/sense.h)
-    double roll = 0.0;               // the torso's roll and pitch the engine uses [rad]
-    double pitch = 0.0;
+    const engine::CheckedSensors& sensors;  // the checked frame (CheckFrame, engine/sense.h)
+    double roll;                            // the torso's roll and pitch the engine uses [rad]
+    double pitch;
     engine::MeasuredCom measured;  // the CoM from the measured joints and the torso's tilt
-    bool measurement_ok = false;   // joints and IMU valid (else no correction in this cycle)
+    bool measurement_ok;           // joints and IMU valid (else no correction in this cycle)
   };
 
-  // 1. Sense: the frame checked (CheckFrame), the torso's roll and pitch (LoLA's angles, or the
-  // orientation filter: observer.orientation_source), the gyro's heading rate (its bias estimated
-  // standing and walking in place; standing, the rotation it still sees, the walk's last turn
-  // with the servos lagging, goes into the odometry), the measured CoM relative to each sole
-  // (section 3.1). Reads frame; writes orientation, gyro_yaw, X_WQ.theta (standing),
-  // debug->feet_measured and what CheckFrame writes.
-  Sensed Sense(const SensorFrame& frame, WalkDebug* debug) {
+  // 1. Sense, on the checked frame (CheckFrame): the torso's roll and pitch (LoLA's angles, or
+  // the orientation filter: observer.orientation_source), the gyro's heading rate (its bias
+  // estimated standing and walking in place; standing, the rotation it still sees, the walk's last
+  // turn with the servos lagging, goes into the odometry), the measured CoM relative to each sole
+  // (section 3.1). Writes orientation, gyro_yaw, X_WQ.theta (standing), debug->feet_measured.
+  Sensed Sense(const engine::CheckedSensors& sensors, WalkDebug* debug) {
     const double dt = params.cycle_time;
-    Sensed s{CheckFrame(frame), 0.0, 0.0, {}, false};
-    s.roll = s.sensors.torso_angles[0];
-    s.pitch = s.sensors.torso_angles[1];
-    if (params.observer.orientation_source == 1 && s.sensors.imu_valid) {
-      observer::UpdateOrientation(s.sensors.gyroscope, s.sensors.accelerometer, dt,
+    double roll = sensors.torso_angles[0], pitch = sensors.torso_angles[1];
+    if (params.observer.orientation_source == 1 && sensors.imu_valid) {
+      observer::UpdateOrientation(sensors.gyroscope, sensors.accelerometer, dt,
                                   params.pendulum.gravity, params.observer.orientation_filter_gain,
                                   &orientation);
-      s.roll = orientation.roll;
-      s.pitch = orientation.pitch;
+      roll = orientation.roll;
+      pitch = orientation.pitch;
     }
     if (params.observer.gyro_odometry) {
       const double standing_turn =
-          observer::UpdateGyroYaw(s.sensors.gyroscope, s.roll, s.pitch, dt, s.sensors.imu_valid,
+          observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
                                   GyroMotionNow(), kGyroBias, &gyro_yaw);
       if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
     }
-    s.measured = engine::MeasureCom(model, s.sensors.q, s.roll, s.pitch);
+    const Sensed s{sensors, roll, pitch, engine::MeasureCom(model, sensors.q, roll, pitch),
+                   !(sensors.faults & (kFaultJointPosition | kFaultImu))};
     debug->feet_measured = s.measured.X_LR;
-    s.measurement_ok = !(s.sensors.faults & (kFaultJointPosition | kFaultImu));
     return s;
   }
 
@@ -1128,7 +1125,8 @@ struct WalkingEngine::Impl {
     AdvanceParamChange();
     MotionOutput out;
     CheckRequest(walk_request, &out.debug);
-    const Sensed sensed = Sense(frame, &out.debug);
+    const engine::CheckedSensors sensors = CheckFrame(frame);
+    const Sensed sensed = Sense(sensors, &out.debug);
     if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
     TakeRequest();
     const bool push_hold = PushGateHolds();
