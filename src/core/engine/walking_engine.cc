@@ -421,16 +421,19 @@ struct WalkingEngine::Impl {
     }
   }
 
-  // 3. Correct (paper sections 3.1, 3.2; doc/engine.md "One cycle"): the Kalman step, then the
-  // in-sync pendulum through the estimate — y by the refit (eqs. 17-20), x by system 9 when the
-  // successor is rebuilt from the corrected end state — and the swing foot redirected to the new
-  // landing point. Reads the innovation and the expected CoM of Observe; writes filter,
-  // debug->com_estimated and queue (on failure the uncorrected plan, counted in
-  // queue.planning_failures). Three snapshots of the queue: `saved` (uncorrected), `refit_only`
-  // (slot 0 refit, the successor not rebuilt), and AdjustStep's trial.
-  void Correct(const Eigen::Vector2d& innovation, const pendulum::ComState& expected,
-               WalkDebug* debug) {
-    const ComEstimate est = EstimateCom(innovation, expected, debug);
+  // The Kalman estimate of the CoM per axis [x, y] (EstimateCom).
+  struct ComEstimate {
+    observer::AxisEstimate x;
+    observer::AxisEstimate y;
+  };
+
+  // 3. Correct (paper sections 3.1, 3.2; doc/engine.md "One cycle"): the in-sync pendulum through
+  // the estimate of EstimateCom — y by the refit (eqs. 17-20), x by system 9 when the successor is
+  // rebuilt from the corrected end state — and the swing foot redirected to the new landing point.
+  // Writes queue (on failure the uncorrected plan, counted in queue.planning_failures). Three
+  // snapshots of the queue: `saved` (uncorrected), `refit_only` (slot 0 refit, the successor not
+  // rebuilt), and AdjustStep's trial.
+  void Correct(const ComEstimate& est) {
     const engine::PhaseQueue saved = queue;
     const Params& cp = CorrectionParams();
     RefitY(est.y);
@@ -443,15 +446,9 @@ struct WalkingEngine::Impl {
     KeepOrRevert(ok, saved);
   }
 
-  // The Kalman estimate of the CoM per axis [x, y] (Correct).
-  struct ComEstimate {
-    observer::AxisEstimate x;
-    observer::AxisEstimate y;
-  };
-
-  // The Kalman step per axis (eqs. 12-14): the in-sync pendulum's prediction updated with the
-  // innovation. Reads expected, innovation, params.observer; writes filter and
-  // debug->com_estimated.
+  // 2. Observe, the Kalman step per axis (eqs. 12-14; observer/com_kalman.h): the in-sync
+  // pendulum's prediction updated with the innovation; only where the correction runs (Observe's
+  // `correct`). Reads expected, innovation; writes filter and debug->com_estimated.
   ComEstimate EstimateCom(const Eigen::Vector2d& innovation, const pendulum::ComState& expected,
                           WalkDebug* debug) {
     const ObserverParams& ob = params.observer;
@@ -1132,7 +1129,7 @@ struct WalkingEngine::Impl {
     const bool push_hold = PushGateHolds();
     AdvancePhase(sensed, push_hold);
     const Observation obs = Observe(sensed, push_hold, &out.debug);
-    if (obs.correct) Correct(obs.innovation, obs.expected, &out.debug);
+    if (obs.correct) Correct(EstimateCom(obs.innovation, obs.expected, &out.debug));
     FastLoop(sensed.measurement_ok, out.debug);
     PlanWhenDue();
     const Command command = Control(frame.joint_temperature, &out.debug);
