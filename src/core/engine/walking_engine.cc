@@ -1121,19 +1121,23 @@ struct WalkingEngine::Impl {
     const auto t_start = std::chrono::steady_clock::now();
     AdvanceParamChange();
     MotionOutput out;
+    // 0. request, 1. sense
     CheckRequest(walk_request, &out.debug);
     const engine::CheckedSensors sensors = CheckFrame(frame);
     const Sensed sensed = Sense(sensors, &out.debug);
     if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
     TakeRequest();
+    // 2. observe, 3. correct
     const bool push_hold = PushGateHolds();
     AdvancePhase(sensed, push_hold);
     const Observation obs = Observe(sensed, push_hold, &out.debug);
     if (obs.correct) Correct(EstimateCom(obs.innovation, obs.expected, &out.debug));
     FastLoop(sensed.measurement_ok, out.debug);
+    // 4. plan, 5. control, 6. act
     PlanWhenDue();
     const Command command = Control(frame.joint_temperature, &out.debug);
     Act(sensed.sensors, command, &out);
+    // the output and its last check
     WriteOdometry(&out);
     WriteStatus(sensed, obs.u, &out);
     Guard(t_start, &out);
