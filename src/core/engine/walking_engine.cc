@@ -767,12 +767,8 @@ struct WalkingEngine::Impl {
     bool correct = false;                                  // the correction runs in this cycle
   };
 
-  // 2. Observe: the measured CoM in the in-sync walking frame Q(u) against the in-sync pendulum's
-  // (eq. 10); the innovation is their difference less the bias estimate (UpdateOffsets), clipped
-  // to observer.max_error. The correction runs in the walk phases of the closed loop with a valid
-  // measurement, until the commanded time passes the support change. Standing: the resting CoM
-  // and the CoM measured from the left sole. Reads s, queue; writes debug's com_expected,
-  // com_measured, com_estimated, com_innovation and what UpdateOffsets writes.
+  // 2. Observe: walking, ObserveWalk; standing, the resting CoM against the CoM measured from the
+  // left sole (no correction). Writes debug's com_expected, com_measured, com_estimated.
   Observation Observe(const Sensed& s, bool push_hold, WalkDebug* debug) {
     Observation o;
     if (queue.count == 0) {
@@ -780,8 +776,20 @@ struct WalkingEngine::Impl {
       debug->com_measured = ToArray(engine::SupportSolePoint(params, SupportLeg::kLeft) +
                                     s.measured.p_SC[0].head<2>());
       debug->com_estimated = debug->com_expected;
-      return o;
+    } else {
+      ObserveWalk(s, push_hold, &o, debug);
     }
+    return o;
+  }
+
+  // The measured CoM in the in-sync walking frame Q(u) against the in-sync pendulum's (eq. 10);
+  // the innovation is their difference less the bias estimate (UpdateOffsets), clipped to
+  // observer.max_error. The correction runs in the walk phases of the closed loop with a valid
+  // measurement, until the commanded time passes the support change. Reads s, queue; writes *o,
+  // debug's com_expected, com_measured, com_estimated, com_innovation and what UpdateOffsets
+  // writes. (A function of its own, beside Observe, so that GCC inlines both into Update.)
+  void ObserveWalk(const Sensed& s, bool push_hold, Observation* out, WalkDebug* debug) {
+    Observation& o = *out;
     const engine::PhaseSlot& s0 = queue.slot[0];
     o.u = engine::PhaseProgress(s0.pendulum, s0.pendulum.t);
     o.expected = engine::EvalCom(s0.pendulum, s0.pendulum.t);
@@ -804,7 +812,6 @@ struct WalkingEngine::Impl {
     const bool commanded_crossed = s0.pendulum.t + params.observer.delay >= s0.pendulum.t_e;
     o.correct = params.observer.enabled && s.measurement_ok && walk && queue.count >= 2 &&
                 !commanded_crossed;
-    return o;
   }
 
   // Beyond the paper, from the raw error x_m − x_e of a valid walk-phase measurement (`sample`;
