@@ -421,145 +421,6 @@ struct WalkingEngine::Impl {
     }
   }
 
-  // The Kalman estimate of the CoM per axis [x, y] (EstimateCom).
-  struct ComEstimate {
-    observer::AxisEstimate x;
-    observer::AxisEstimate y;
-  };
-
-  // 3. Correct (paper sections 3.1, 3.2; doc/engine.md "One cycle"): the in-sync pendulum through
-  // the estimate of EstimateCom — y by the refit (eqs. 17-20), x by system 9 when the successor is
-  // rebuilt from the corrected end state — and the swing foot redirected to the new landing point.
-  // Writes queue (on failure the uncorrected plan, counted in queue.planning_failures). Three
-  // snapshots of the queue: `saved` (uncorrected), `refit_only` (slot 0 refit, the successor not
-  // rebuilt), and AdjustStep's trial.
-  void Correct(const ComEstimate& est) {
-    const engine::PhaseQueue saved = queue;
-    const Params& cp = CorrectionParams();
-    RefitY(est.y);
-    const Pose2 old_step = queue.slot[0].feet.next_step;
-    const engine::PhaseQueue refit_only = queue;
-    bool ok = engine::ReplanSuccessor(cp, 0, est.x.position, est.x.velocity, true,
-                                      params.observer.max_step_adjustment, &queue);
-    if (ok && params.observer.step_adjust_ratio > 0.0) AdjustStep(cp, est.x, saved, refit_only);
-    if (ok) ok = RedirectSwing(cp, est.x, old_step, refit_only);
-    KeepOrRevert(ok, saved);
-  }
-
-  // 2. Observe, the Kalman step per axis (eqs. 12-14; observer/com_kalman.h): the in-sync
-  // pendulum's prediction updated with the innovation; only where the correction runs (Observe's
-  // `correct`). Reads expected, innovation; writes filter and debug->com_estimated.
-  ComEstimate EstimateCom(const Eigen::Vector2d& innovation, const pendulum::ComState& expected,
-                          WalkDebug* debug) {
-    const ObserverParams& ob = params.observer;
-    const observer::AxisNoise nx{ob.process_std_position, ob.process_std_velocity,
-                                 ob.measurement_std_x};
-    const observer::AxisNoise ny{ob.process_std_position, ob.process_std_velocity,
-                                 ob.measurement_std_y};
-    const double dt = params.cycle_time;
-    const observer::AxisEstimate ex = observer::UpdateAxis(dt, expected.p_QC.x(), expected.v_QC.x(),
-                                                           innovation.x(), nx, &filter[0]);
-    const observer::AxisEstimate ey = observer::UpdateAxis(dt, expected.p_QC.y(), expected.v_QC.y(),
-                                                           innovation.y(), ny, &filter[1]);
-    debug->com_estimated = {ex.position, ey.position};
-    return {ex, ey};
-  }
-
-  // The parameters the correction plans with: the slow loop's pivot cap (walking forward
-  // (backward) the balance cap on r_x is narrowed to observer.accelerating_pivot_cap on the side
-  // that accelerates the CoM along the walk, a pivot behind (ahead of) the CoM's path; the braking
-  // side keeps the full cap). Reads planner.speed.
-  const Params& CorrectionParams() const {
-    const double vx = planner.speed.x;
-    return vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
-  }
-
-  // The y pendulum of the in-sync phase through the estimate (eqs. 17-20, pendulum_refit.h),
-  // unless the refit is implausible (a time jump beyond kMaxRefitTimeJump, or x0 changing side).
-  // Writes queue.slot[0].pendulum (x0.y, t, t_b: the phase's begin moves with its time, so its
-  // progress, the feet, does not jump).
-  void RefitY(const observer::AxisEstimate& ey) {
-    pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
-    const pendulum::PendulumYRefit refit =
-        pendulum::RefitPendulumY(ph.k.y(), ph.r.y(), ey.position, ey.velocity);
-    if (refit.status == pendulum::PendulumRefitStatus::kOk &&
-        std::abs(refit.t - ph.t) < kMaxRefitTimeJump && refit.x0 * ph.x0.y() > 0.0) {
-      ph.x0.y() = refit.x0;
-      ph.t_b += refit.t - ph.t;
-      ph.t = refit.t;
-    }
-  }
-
-  // Beyond the paper (observer.step_adjust_ratio): keep (part of) the time left until the support
-  // change and move the landing foot instead, the step for that time by the inverse of Algorithm
-  // 1, within observer.max_step_adjustment of the planned step. Reads saved (the uncorrected
-  // plan: the time left before), refit_only (the planned step, slot 0's refit pendulum) and the
-  // corrected queue; writes queue when the adjusted successor has a solution.
-  void AdjustStep(const Params& cp, const observer::AxisEstimate& ex,
-                  const engine::PhaseQueue& saved, const engine::PhaseQueue& refit_only) {
-    const double lambda = params.observer.step_adjust_ratio;
-    const double widening = params.observer.max_step_adjustment;
-    const pendulum::PendulumPhase& before = saved.slot[0].pendulum;
-    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
-    const pendulum::PendulumPhase& p1 = queue.slot[1].pendulum;
-    const double left_before = before.t_e - before.t;
-    const double left_now = p0.t_e - p0.t;
-    const double t_e = p0.t + left_now + lambda * (left_before - left_now);
-    pendulum::SupportChangeTimingInput in;
-    in.k = p0.k.y();
-    in.x0 = p0.x0.y();
-    in.r = p0.r.y();
-    in.k_next = p1.k.y();
-    in.x0_next = p1.x0.y();
-    in.r_next = p1.r.y();
-    const double planned = refit_only.slot[1].pendulum.s.y();
-    const double s_y = std::clamp(pendulum::CalcStepForSupportChange(in, t_e, nullptr),
-                                  planned - widening, planned + widening);
-    engine::PhaseQueue adjusted = queue;
-    adjusted.slot[1].pendulum.s.y() = s_y;
-    adjusted.slot[0].pendulum = refit_only.slot[0].pendulum;
-    if (engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
-      queue = adjusted;
-    }
-  }
-
-  // The swing foot redirected to the corrected landing point without a jump
-  // (engine::RetargetSwing); beyond kMaxRetargetProgress of its motion it is too late: the
-  // successor is re-planned from refit_only without widening and the landing point old_step kept.
-  // Writes queue; returns whether a plan remains.
-  bool RedirectSwing(const Params& cp, const observer::AxisEstimate& ex, const Pose2& old_step,
-                     const engine::PhaseQueue& refit_only) {
-    engine::PhaseFeet& feet = queue.slot[0].feet;
-    const Pose2 new_step = feet.next_step;
-    feet.next_step = old_step;
-    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
-    const double u = engine::PhaseProgress(ph, ph.t + params.observer.delay);
-    if (engine::RetargetSwing(params, new_step, u, kMaxRetargetProgress, &feet)) return true;
-    queue = refit_only;
-    const bool ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &queue);
-    if (ok) engine::KeepStep(0, old_step, &queue);
-    return ok;
-  }
-
-  // The correction taken or not: without a plan the uncorrected one (saved) stays and the failure
-  // is counted; the slow loop's retiming bound drops a correction that would end the phase more
-  // than observer.max_phase_shortening before its planned duration (the refit and Algorithm 1
-  // answer a persistent deviation by ever shorter phases, which walk faster than asked; the next
-  // cycle's correction is tried again). Reads planned_duration; writes queue.
-  void KeepOrRevert(bool ok, const engine::PhaseQueue& saved) {
-    if (!ok) {
-      queue = saved;
-      ++queue.planning_failures;
-      return;
-    }
-    if (planned_duration > 0.0) {
-      const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
-      if (p0.t_e - p0.t_b < planned_duration - params.observer.max_phase_shortening) {
-        queue = saved;
-      }
-    }
-  }
-
   // 0. Request (engine/request_check.h): the walk request checked at the boundary; an invalid one
   // leaves the last valid one in force (non-finite or out of its fields' domains: kFaultRequest),
   // a target beyond 100 m and steps beyond the step limits are clipped. Writes request_in_force,
@@ -826,6 +687,145 @@ struct WalkingEngine::Impl {
     if (params.observer.enabled && sample) {
       observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
                                 params.observer.max_offset, &com_offset);
+    }
+  }
+
+  // The Kalman estimate of the CoM per axis [x, y] (EstimateCom).
+  struct ComEstimate {
+    observer::AxisEstimate x;
+    observer::AxisEstimate y;
+  };
+
+  // 2. Observe, the Kalman step per axis (eqs. 12-14; observer/com_kalman.h): the in-sync
+  // pendulum's prediction updated with the innovation; only where the correction runs (Observe's
+  // `correct`). Reads expected, innovation; writes filter and debug->com_estimated.
+  ComEstimate EstimateCom(const Eigen::Vector2d& innovation, const pendulum::ComState& expected,
+                          WalkDebug* debug) {
+    const ObserverParams& ob = params.observer;
+    const observer::AxisNoise nx{ob.process_std_position, ob.process_std_velocity,
+                                 ob.measurement_std_x};
+    const observer::AxisNoise ny{ob.process_std_position, ob.process_std_velocity,
+                                 ob.measurement_std_y};
+    const double dt = params.cycle_time;
+    const observer::AxisEstimate ex = observer::UpdateAxis(dt, expected.p_QC.x(), expected.v_QC.x(),
+                                                           innovation.x(), nx, &filter[0]);
+    const observer::AxisEstimate ey = observer::UpdateAxis(dt, expected.p_QC.y(), expected.v_QC.y(),
+                                                           innovation.y(), ny, &filter[1]);
+    debug->com_estimated = {ex.position, ey.position};
+    return {ex, ey};
+  }
+
+  // 3. Correct (paper sections 3.1, 3.2; doc/engine.md "One cycle"): the in-sync pendulum through
+  // the estimate of EstimateCom — y by the refit (eqs. 17-20), x by system 9 when the successor is
+  // rebuilt from the corrected end state — and the swing foot redirected to the new landing point.
+  // Writes queue (on failure the uncorrected plan, counted in queue.planning_failures). Three
+  // snapshots of the queue: `saved` (uncorrected), `refit_only` (slot 0 refit, the successor not
+  // rebuilt), and AdjustStep's trial.
+  void Correct(const ComEstimate& est) {
+    const engine::PhaseQueue saved = queue;
+    const Params& cp = CorrectionParams();
+    RefitY(est.y);
+    const Pose2 old_step = queue.slot[0].feet.next_step;
+    const engine::PhaseQueue refit_only = queue;
+    bool ok = engine::ReplanSuccessor(cp, 0, est.x.position, est.x.velocity, true,
+                                      params.observer.max_step_adjustment, &queue);
+    if (ok && params.observer.step_adjust_ratio > 0.0) AdjustStep(cp, est.x, saved, refit_only);
+    if (ok) ok = RedirectSwing(cp, est.x, old_step, refit_only);
+    KeepOrRevert(ok, saved);
+  }
+
+  // The parameters the correction plans with: the slow loop's pivot cap (walking forward
+  // (backward) the balance cap on r_x is narrowed to observer.accelerating_pivot_cap on the side
+  // that accelerates the CoM along the walk, a pivot behind (ahead of) the CoM's path; the braking
+  // side keeps the full cap). Reads planner.speed.
+  const Params& CorrectionParams() const {
+    const double vx = planner.speed.x;
+    return vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
+  }
+
+  // The y pendulum of the in-sync phase through the estimate (eqs. 17-20, pendulum_refit.h),
+  // unless the refit is implausible (a time jump beyond kMaxRefitTimeJump, or x0 changing side).
+  // Writes queue.slot[0].pendulum (x0.y, t, t_b: the phase's begin moves with its time, so its
+  // progress, the feet, does not jump).
+  void RefitY(const observer::AxisEstimate& ey) {
+    pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    const pendulum::PendulumYRefit refit =
+        pendulum::RefitPendulumY(ph.k.y(), ph.r.y(), ey.position, ey.velocity);
+    if (refit.status == pendulum::PendulumRefitStatus::kOk &&
+        std::abs(refit.t - ph.t) < kMaxRefitTimeJump && refit.x0 * ph.x0.y() > 0.0) {
+      ph.x0.y() = refit.x0;
+      ph.t_b += refit.t - ph.t;
+      ph.t = refit.t;
+    }
+  }
+
+  // Beyond the paper (observer.step_adjust_ratio): keep (part of) the time left until the support
+  // change and move the landing foot instead, the step for that time by the inverse of Algorithm
+  // 1, within observer.max_step_adjustment of the planned step. Reads saved (the uncorrected
+  // plan: the time left before), refit_only (the planned step, slot 0's refit pendulum) and the
+  // corrected queue; writes queue when the adjusted successor has a solution.
+  void AdjustStep(const Params& cp, const observer::AxisEstimate& ex,
+                  const engine::PhaseQueue& saved, const engine::PhaseQueue& refit_only) {
+    const double lambda = params.observer.step_adjust_ratio;
+    const double widening = params.observer.max_step_adjustment;
+    const pendulum::PendulumPhase& before = saved.slot[0].pendulum;
+    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+    const pendulum::PendulumPhase& p1 = queue.slot[1].pendulum;
+    const double left_before = before.t_e - before.t;
+    const double left_now = p0.t_e - p0.t;
+    const double t_e = p0.t + left_now + lambda * (left_before - left_now);
+    pendulum::SupportChangeTimingInput in;
+    in.k = p0.k.y();
+    in.x0 = p0.x0.y();
+    in.r = p0.r.y();
+    in.k_next = p1.k.y();
+    in.x0_next = p1.x0.y();
+    in.r_next = p1.r.y();
+    const double planned = refit_only.slot[1].pendulum.s.y();
+    const double s_y = std::clamp(pendulum::CalcStepForSupportChange(in, t_e, nullptr),
+                                  planned - widening, planned + widening);
+    engine::PhaseQueue adjusted = queue;
+    adjusted.slot[1].pendulum.s.y() = s_y;
+    adjusted.slot[0].pendulum = refit_only.slot[0].pendulum;
+    if (engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
+      queue = adjusted;
+    }
+  }
+
+  // The swing foot redirected to the corrected landing point without a jump
+  // (engine::RetargetSwing); beyond kMaxRetargetProgress of its motion it is too late: the
+  // successor is re-planned from refit_only without widening and the landing point old_step kept.
+  // Writes queue; returns whether a plan remains.
+  bool RedirectSwing(const Params& cp, const observer::AxisEstimate& ex, const Pose2& old_step,
+                     const engine::PhaseQueue& refit_only) {
+    engine::PhaseFeet& feet = queue.slot[0].feet;
+    const Pose2 new_step = feet.next_step;
+    feet.next_step = old_step;
+    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    const double u = engine::PhaseProgress(ph, ph.t + params.observer.delay);
+    if (engine::RetargetSwing(params, new_step, u, kMaxRetargetProgress, &feet)) return true;
+    queue = refit_only;
+    const bool ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &queue);
+    if (ok) engine::KeepStep(0, old_step, &queue);
+    return ok;
+  }
+
+  // The correction taken or not: without a plan the uncorrected one (saved) stays and the failure
+  // is counted; the slow loop's retiming bound drops a correction that would end the phase more
+  // than observer.max_phase_shortening before its planned duration (the refit and Algorithm 1
+  // answer a persistent deviation by ever shorter phases, which walk faster than asked; the next
+  // cycle's correction is tried again). Reads planned_duration; writes queue.
+  void KeepOrRevert(bool ok, const engine::PhaseQueue& saved) {
+    if (!ok) {
+      queue = saved;
+      ++queue.planning_failures;
+      return;
+    }
+    if (planned_duration > 0.0) {
+      const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+      if (p0.t_e - p0.t_b < planned_duration - params.observer.max_phase_shortening) {
+        queue = saved;
+      }
     }
   }
 
