@@ -421,9 +421,286 @@ struct WalkingEngine::Impl {
     }
   }
 
-  // Kalman step and correction of the in-sync phase (paper sections 3.1, 3.2).
-  void Correct(const Eigen::Vector2d& innovation, const pendulum::ComState& expected,
-               WalkDebug* debug) {
+  // 0. Request (engine/request_check.h): the walk request checked at the boundary; an invalid one
+  // leaves the last valid one in force (non-finite or out of its fields' domains: kFaultRequest),
+  // a target beyond 100 m and steps beyond the step limits are clipped. Writes request_in_force,
+  // rejected_requests, debug->faults.
+  void CheckRequest(const WalkRequest& walk_request, WalkDebug* debug) {
+    const engine::RequestVerdict verdict =
+        engine::ValidateRequest(params.planner, walk_request, &request_in_force);
+    if (verdict.error != engine::RequestError::kNone) {
+      debug->faults |= kFaultRequest;
+      ++rejected_requests;
+    }
+  }
+
+  // What Sense measured in this cycle.
+  struct Sensed {
+    const engine::CheckedSensors& sensors;  // the checked frame (CheckFrame, engine/sense.h)
+    double roll;                            // the torso's roll and pitch the engine uses [rad]
+    double pitch;
+    engine::MeasuredCom measured;  // the CoM from the measured joints and the torso's tilt
+    bool measurement_ok;           // joints and IMU valid (else no correction in this cycle)
+  };
+
+  // 1. Sense, on the checked frame (CheckFrame): the torso's roll and pitch (LoLA's angles, or
+  // the orientation filter: observer.orientation_source), the gyro's heading rate (its bias
+  // estimated standing and walking in place; standing, the rotation it still sees, the walk's last
+  // turn with the servos lagging, goes into the odometry), the measured CoM relative to each sole
+  // (section 3.1). Writes orientation, gyro_yaw, X_WQ.theta (standing), debug->feet_measured.
+  Sensed Sense(const engine::CheckedSensors& sensors, WalkDebug* debug) {
+    const double dt = params.cycle_time;
+    double roll = sensors.torso_angles[0], pitch = sensors.torso_angles[1];
+    if (params.observer.orientation_source == 1 && sensors.imu_valid) {
+      observer::UpdateOrientation(sensors.gyroscope, sensors.accelerometer, dt,
+                                  params.pendulum.gravity, params.observer.orientation_filter_gain,
+                                  &orientation);
+      roll = orientation.roll;
+      pitch = orientation.pitch;
+    }
+    if (params.observer.gyro_odometry) {
+      const double standing_turn =
+          observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
+                                  GyroMotionNow(), kGyroBias, &gyro_yaw);
+      if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
+    }
+    const Sensed s{sensors, roll, pitch, engine::MeasureCom(model, sensors.q, roll, pitch),
+                   !(sensors.faults & (kFaultJointPosition | kFaultImu))};
+    debug->feet_measured = s.measured.X_LR;
+    return s;
+  }
+
+  // The frame checked (engine/sense.h CheckSensorFrame) against the fallback: the last targets and
+  // the commanded torso tilt (on the first cycle the measured joints, the stand posture where they
+  // are not usable). A frame repeated bit for bit while walking is stale (kFrozenFrameRepeats,
+  // motion_output.h): the whole measurement is replaced by the model. Only the repeats while the
+  // robot walks and its targets move count (a frame frozen in the stand is caught once it walks;
+  // the last cycles of a stop phase move by less than an encoder step, body::kJointEncoderStep).
+  // Writes frame_repeats, frozen_frames, last_frame_time.
+  engine::CheckedSensors CheckFrame(const SensorFrame& frame) {
+    engine::SensorFallback fallback;
+    fallback.q = initialized ? last_q : FromLola(frame.joint_position);
+    fallback.roll = commanded_roll;
+    fallback.pitch = commanded_pitch;
+    fallback.last_time = initialized ? last_frame_time : -1e300;
+    if (!initialized) {
+      for (int i = 0; i < kNumJoints; ++i) {
+        if (!std::isfinite(fallback.q[i])) fallback.q[i] = stand_q[i];
+      }
+    }
+    engine::CheckedSensors sensors = engine::CheckSensorFrame(model, frame, fallback);
+    const int repeats = engine::CountFrameRepeats(frame, &frame_repeats);
+    if (!initialized || walk_state == WalkState::kStanding ||
+        !(target_motion > body::kJointEncoderStep)) {
+      frame_repeats.repeats = 0;
+    } else if (repeats > kFrozenFrameRepeats) {
+      engine::DiscardStaleMeasurement(fallback, &sensors);
+      ++frozen_frames;
+    }
+    if (!(sensors.faults & kFaultTime)) last_frame_time = frame.time;
+    return sensors;
+  }
+
+  // The first cycle: the walk starts from the measured posture q, within the joint limits from
+  // the first cycle on (a measured posture beyond them, which the check accepts up to 0.2 rad past
+  // a limit, starts from the nearest limit). Writes initialized, initial_q, blend, last_q,
+  // last_output.
+  void StartFromMeasuredPosture(const JointArray& q) {
+    initialized = true;
+    initial_q = q;
+    body::ClampToLimits(model, &initial_q);
+    blend = 0.0;
+    last_q = initial_q;
+    last_output = ToLola(initial_q);
+  }
+
+  // The request in force latched in the odometry frame (planner::LatchRequest), and walking
+  // straight in the speed mode its heading held on the odometry's (heading_hold.h; closed loop
+  // only: open loop is the model alone, no gyro feedback). Reads request_in_force and the robot's
+  // frame (after Sense's standing turn); writes request, heading_hold.
+  void TakeRequest() {
+    planner::LatchRequest(request_in_force, RobotFrame(), &request);
+    request.speed.theta = odometry::HeadingHoldTurn(
+        params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
+        request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
+        request.speed, RobotFrame().theta, &heading_hold);
+  }
+
+  // Beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation; true while
+  // a push's deviation lasts (and gate_hold after): the slow loop's estimates and the innovation
+  // bias hold. Writes push_gate.
+  bool PushGateHolds() {
+    return engine::UpdatePushGate(params.reaction,
+                                  reaction.have_last ? reaction.e : Eigen::Vector2d::Zero(),
+                                  params.cycle_time, &push_gate);
+  }
+
+  // 2. Observe, the model's part (the prediction of eq. 12): the in-sync phase one cycle on.
+  // Standing, a walk starts when the request wants one (StartWalkIfWanted); walking, the in-sync
+  // phase's time advances by the cycle, the queue hands over at its support change (HandOver) and
+  // the robot comes to rest at the stop phase's end (ComeToRest). Reads s (the measured step at a
+  // support change), push_hold; writes queue, walk_state and what those write.
+  void AdvancePhase(const Sensed& s, bool push_hold) {
+    if (walk_state == WalkState::kStanding) {
+      StartWalkIfWanted();
+      return;
+    }
+    pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    ph.t += params.cycle_time;
+    if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
+      HandOver(s, push_hold);
+    } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
+      ComeToRest();
+    }
+    if (queue.count > 0) SetWalkState();
+  }
+
+  // Standing (blended into the stand): a start phase when the request wants a walk, its first
+  // swing leg from the request. Writes planner, queue, walk_state, gyro_yaw, phase_id.
+  void StartWalkIfWanted() {
+    if (blend >= 1.0 && planner::WantsToWalk(params.planner, request, RobotFrame())) {
+      const SupportLeg first_swing = planner::FirstSwingLeg(request, RobotFrame());
+      planner = planner::PlannerState{};
+      if (engine::StartWalk(params, first_swing, stand_com, NominalDuration(), &queue)) {
+        walk_state = WalkState::kStarting;
+        observer::StartGyroStep(&gyro_yaw);
+        ++phase_id;
+      }
+    }
+  }
+
+  // The in-sync phase's support change: the slow loop's ratios sampled (UpdateSlowRatios; not
+  // while the push gate holds), the executed step (ExecutedStep: commanded or measured) moves
+  // X_WQ, the queue shifts and the new in-sync phase starts at its begin plus the overshoot.
+  // Writes the ratios, sideways_T_landing, X_WQ, cov_WQ, gyro_yaw, queue, planned_duration,
+  // phase_id.
+  void HandOver(const Sensed& s, bool push_hold) {
+    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    const double overshoot = ph.t - ph.t_e;
+    UpdateSlowRatios(queue.slot[0], s.measured.X_LR, s.measurement_ok && !push_hold);
+    sideways_T_landing = sideways_T_next;
+    X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], s.measured.X_LR, s.measurement_ok));
+    engine::ShiftQueue(&queue);
+    queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
+    planned_duration = queue.slot[0].pendulum.t_e - queue.slot[0].pendulum.t_b;
+    ++phase_id;
+  }
+
+  // The stop phase's end: the robot stands where the stop phase left the CoM; the torso's turn
+  // over the stop phase (the feet stand: what the gyro saw is the last step's lagging turn) goes
+  // into the odometry (observer.gyro_odometry). Writes gyro_yaw, X_WQ.theta, stand_com, queue,
+  // walk_state, phase_id.
+  void ComeToRest() {
+    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    if (params.observer.gyro_odometry) {
+      const observer::GyroStep gyro =
+          observer::TakeGyroStep(params.cycle_time, kGyroBias, &gyro_yaw);
+      if (gyro.valid && std::abs(gyro.yaw) <= odometry::kMaxGyroDeviation) {
+        X_WQ.theta = WrapAngle(X_WQ.theta + gyro.yaw);
+      }
+    }
+    stand_com = engine::EvalCom(ph, ph.t_e).p_QC;
+    queue.count = 0;
+    walk_state = WalkState::kStanding;
+    ++phase_id;
+  }
+
+  // The walk state of the in-sync phase's type. Writes walk_state.
+  void SetWalkState() {
+    switch (queue.slot[0].pendulum.type) {
+      case PhaseType::kStart:
+        walk_state = WalkState::kStarting;
+        break;
+      case PhaseType::kWalk:
+        walk_state = WalkState::kWalking;
+        break;
+      case PhaseType::kStop:
+        walk_state = WalkState::kStopping;
+        break;
+    }
+  }
+
+  // What Observe found, for Correct.
+  struct Observation {
+    double u = 0.0;               // progress of the in-sync phase (0 standing)
+    pendulum::ComState expected;  // the in-sync pendulum's CoM (eq. 10)
+    Eigen::Vector2d innovation = Eigen::Vector2d::Zero();  // for the Kalman step [m]
+    bool correct = false;                                  // the correction runs in this cycle
+  };
+
+  // 2. Observe: walking, ObserveWalk; standing, the resting CoM against the CoM measured from the
+  // left sole (no correction). Writes debug's com_expected, com_measured, com_estimated.
+  Observation Observe(const Sensed& s, bool push_hold, WalkDebug* debug) {
+    Observation o;
+    if (queue.count == 0) {
+      debug->com_expected = ToArray(stand_com);
+      debug->com_measured = ToArray(engine::SupportSolePoint(params, SupportLeg::kLeft) +
+                                    s.measured.p_SC[0].head<2>());
+      debug->com_estimated = debug->com_expected;
+    } else {
+      ObserveWalk(s, push_hold, &o, debug);
+    }
+    return o;
+  }
+
+  // The measured CoM in the in-sync walking frame Q(u) against the in-sync pendulum's (eq. 10);
+  // the innovation is their difference less the bias estimate (UpdateOffsets), clipped to
+  // observer.max_error. The correction runs in the walk phases of the closed loop with a valid
+  // measurement, until the commanded time passes the support change. Reads s, queue; writes *o,
+  // debug's com_expected, com_measured, com_estimated, com_innovation and what UpdateOffsets
+  // writes. (A function of its own, beside Observe, so that GCC inlines both into Update.)
+  void ObserveWalk(const Sensed& s, bool push_hold, Observation* out, WalkDebug* debug) {
+    Observation& o = *out;
+    const engine::PhaseSlot& s0 = queue.slot[0];
+    o.u = engine::PhaseProgress(s0.pendulum, s0.pendulum.t);
+    o.expected = engine::EvalCom(s0.pendulum, s0.pendulum.t);
+    const int side = s0.pendulum.support == SupportLeg::kRight ? 1 : 0;
+    const Eigen::Vector2d c = engine::SupportSolePoint(params, s0.pendulum.support);
+    const double alpha = engine::FrameRotation(s0.feet.step.theta, o.u);
+    // the support sole sits at R(α) c with yaw α in Q(u) (gait_geometry.h)
+    const Eigen::Vector2d x_m = Eigen::Rotation2Dd(alpha) * (c + s.measured.p_SC[side].head<2>());
+    const Eigen::Vector2d raw = x_m - o.expected.p_QC;
+    const bool walk = s0.pendulum.type == PhaseType::kWalk;
+    UpdateOffsets(raw, walk && s.measurement_ok && !push_hold);
+    const double tau = params.observer.bias_time_constant;
+    const double e = params.observer.max_error;
+    o.innovation =
+        (raw - (tau > 0.0 ? innovation_bias : Eigen::Vector2d::Zero())).cwiseMax(-e).cwiseMin(e);
+    debug->com_innovation = ToArray(o.innovation);
+    debug->com_expected = ToArray(o.expected.p_QC);
+    debug->com_measured = ToArray(x_m);
+    debug->com_estimated = debug->com_expected;
+    const bool commanded_crossed = s0.pendulum.t + params.observer.delay >= s0.pendulum.t_e;
+    o.correct = params.observer.enabled && s.measurement_ok && walk && queue.count >= 2 &&
+                !commanded_crossed;
+  }
+
+  // Beyond the paper, from the raw error x_m − x_e of a valid walk-phase measurement (`sample`;
+  // none while the push gate holds): the innovation's bias estimate (observer.bias_time_constant:
+  // the constant part of the error is a bias, not a motion to correct) and the slow loop's
+  // persistent CoM offset, which the commanded CoM absorbs (slow_loop.h). Writes innovation_bias,
+  // com_offset.
+  void UpdateOffsets(const Eigen::Vector2d& raw, bool sample) {
+    const double dt = params.cycle_time;
+    const double tau = params.observer.bias_time_constant;
+    if (tau > 0.0 && sample) innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
+    if (params.observer.enabled && sample) {
+      observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
+                                params.observer.max_offset, &com_offset);
+    }
+  }
+
+  // The Kalman estimate of the CoM per axis [x, y] (EstimateCom).
+  struct ComEstimate {
+    observer::AxisEstimate x;
+    observer::AxisEstimate y;
+  };
+
+  // 2. Observe, the Kalman step per axis (eqs. 12-14; observer/com_kalman.h): the in-sync
+  // pendulum's prediction updated with the innovation; only where the correction runs (Observe's
+  // `correct`). Reads expected, innovation; writes filter and debug->com_estimated.
+  ComEstimate EstimateCom(const Eigen::Vector2d& innovation, const pendulum::ComState& expected,
+                          WalkDebug* debug) {
     const ObserverParams& ob = params.observer;
     const observer::AxisNoise nx{ob.process_std_position, ob.process_std_velocity,
                                  ob.measurement_std_x};
@@ -435,77 +712,116 @@ struct WalkingEngine::Impl {
     const observer::AxisEstimate ey = observer::UpdateAxis(dt, expected.p_QC.y(), expected.v_QC.y(),
                                                            innovation.y(), ny, &filter[1]);
     debug->com_estimated = {ex.position, ey.position};
+    return {ex, ey};
+  }
 
-    // eqs (15)-(20): the pendulum through the estimate; y by the refit, x by system (9)
+  // 3. Correct (paper sections 3.1, 3.2; doc/engine.md "One cycle"): the in-sync pendulum through
+  // the estimate of EstimateCom — y by the refit (eqs. 17-20), x by system 9 when the successor is
+  // rebuilt from the corrected end state — and the swing foot redirected to the new landing point.
+  // Writes queue (on failure the uncorrected plan, counted in queue.planning_failures). Three
+  // snapshots of the queue: `saved` (uncorrected), `refit_only` (slot 0 refit, the successor not
+  // rebuilt), and AdjustStep's trial.
+  void Correct(const ComEstimate& est) {
     const engine::PhaseQueue saved = queue;
-    // the slow loop's pivot cap: walking forward (backward) the balance cap on r_x is narrowed to
-    // observer.accelerating_pivot_cap on the side that accelerates the CoM along the walk (a pivot
-    // behind (ahead of) the CoM's path); the braking side keeps the full cap
+    const Params& cp = CorrectionParams();
+    RefitY(est.y);
+    const Pose2 old_step = queue.slot[0].feet.next_step;
+    const engine::PhaseQueue refit_only = queue;
+    bool ok = engine::ReplanSuccessor(cp, 0, est.x.position, est.x.velocity, true,
+                                      params.observer.max_step_adjustment, &queue);
+    if (ok && params.observer.step_adjust_ratio > 0.0) AdjustStep(cp, est.x, saved, refit_only);
+    if (ok) ok = RedirectSwing(cp, est.x, old_step, refit_only);
+    KeepOrRevert(ok, saved);
+  }
+
+  // The parameters the correction plans with: the slow loop's pivot cap (walking forward
+  // (backward) the balance cap on r_x is narrowed to observer.accelerating_pivot_cap on the side
+  // that accelerates the CoM along the walk, a pivot behind (ahead of) the CoM's path; the braking
+  // side keeps the full cap). Reads planner.speed.
+  const Params& CorrectionParams() const {
     const double vx = planner.speed.x;
-    const Params& cp =
-        vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
+    return vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
+  }
+
+  // The y pendulum of the in-sync phase through the estimate (eqs. 17-20, pendulum_refit.h),
+  // unless the refit is implausible (a time jump beyond kMaxRefitTimeJump, or x0 changing side).
+  // Writes queue.slot[0].pendulum (x0.y, t, t_b: the phase's begin moves with its time, so its
+  // progress, the feet, does not jump).
+  void RefitY(const observer::AxisEstimate& ey) {
     pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
     const pendulum::PendulumYRefit refit =
         pendulum::RefitPendulumY(ph.k.y(), ph.r.y(), ey.position, ey.velocity);
     if (refit.status == pendulum::PendulumRefitStatus::kOk &&
         std::abs(refit.t - ph.t) < kMaxRefitTimeJump && refit.x0 * ph.x0.y() > 0.0) {
       ph.x0.y() = refit.x0;
-      // the phase's begin moves with its time, so its progress (the feet) does not jump
       ph.t_b += refit.t - ph.t;
       ph.t = refit.t;
     }
-    const Pose2 old_step = queue.slot[0].feet.next_step;
-    const engine::PhaseQueue refit_only = queue;
-    const double widening = params.observer.max_step_adjustment;
-    bool ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, widening, &queue);
+  }
+
+  // Beyond the paper (observer.step_adjust_ratio): keep (part of) the time left until the support
+  // change and move the landing foot instead, the step for that time by the inverse of Algorithm
+  // 1, within observer.max_step_adjustment of the planned step. Reads saved (the uncorrected
+  // plan: the time left before), refit_only (the planned step, slot 0's refit pendulum) and the
+  // corrected queue; writes queue when the adjusted successor has a solution.
+  void AdjustStep(const Params& cp, const observer::AxisEstimate& ex,
+                  const engine::PhaseQueue& saved, const engine::PhaseQueue& refit_only) {
     const double lambda = params.observer.step_adjust_ratio;
-    if (ok && lambda > 0.0) {
-      // beyond the paper: keep (part of) the time left until the support change and move the
-      // landing foot instead: the step for that time by the inverse of Algorithm 1
-      const pendulum::PendulumPhase& before = saved.slot[0].pendulum;
-      const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
-      const pendulum::PendulumPhase& p1 = queue.slot[1].pendulum;
-      const double left_before = before.t_e - before.t;
-      const double left_now = p0.t_e - p0.t;
-      const double t_e = p0.t + left_now + lambda * (left_before - left_now);
-      pendulum::SupportChangeTimingInput in;
-      in.k = p0.k.y();
-      in.x0 = p0.x0.y();
-      in.r = p0.r.y();
-      in.k_next = p1.k.y();
-      in.x0_next = p1.x0.y();
-      in.r_next = p1.r.y();
-      const double planned = refit_only.slot[1].pendulum.s.y();
-      const double s_y = std::clamp(pendulum::CalcStepForSupportChange(in, t_e, nullptr),
-                                    planned - widening, planned + widening);
-      engine::PhaseQueue adjusted = queue;
-      adjusted.slot[1].pendulum.s.y() = s_y;
-      adjusted.slot[0].pendulum = refit_only.slot[0].pendulum;
-      if (engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
-        queue = adjusted;
-      }
+    const double widening = params.observer.max_step_adjustment;
+    const pendulum::PendulumPhase& before = saved.slot[0].pendulum;
+    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+    const pendulum::PendulumPhase& p1 = queue.slot[1].pendulum;
+    const double left_before = before.t_e - before.t;
+    const double left_now = p0.t_e - p0.t;
+    const double t_e = p0.t + left_now + lambda * (left_before - left_now);
+    pendulum::SupportChangeTimingInput in;
+    in.k = p0.k.y();
+    in.x0 = p0.x0.y();
+    in.r = p0.r.y();
+    in.k_next = p1.k.y();
+    in.x0_next = p1.x0.y();
+    in.r_next = p1.r.y();
+    const double planned = refit_only.slot[1].pendulum.s.y();
+    const double s_y = std::clamp(pendulum::CalcStepForSupportChange(in, t_e, nullptr),
+                                  planned - widening, planned + widening);
+    engine::PhaseQueue adjusted = queue;
+    adjusted.slot[1].pendulum.s.y() = s_y;
+    adjusted.slot[0].pendulum = refit_only.slot[0].pendulum;
+    if (engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &adjusted)) {
+      queue = adjusted;
     }
-    if (ok) {
-      // the swing foot is redirected to the adjusted landing point without a jump
-      engine::PhaseFeet& feet = queue.slot[0].feet;
-      const Pose2 new_step = feet.next_step;
-      feet.next_step = old_step;
-      const double u = engine::PhaseProgress(ph, ph.t + params.observer.delay);
-      if (!engine::RetargetSwing(params, new_step, u, kMaxRetargetProgress, &feet)) {
-        // too late to move the foot: re-plan without widening and keep the landing point
-        queue = refit_only;
-        ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &queue);
-        if (ok) engine::KeepStep(0, old_step, &queue);
-      }
-    }
+  }
+
+  // The swing foot redirected to the corrected landing point without a jump
+  // (engine::RetargetSwing); beyond kMaxRetargetProgress of its motion it is too late: the
+  // successor is re-planned from refit_only without widening and the landing point old_step kept.
+  // Writes queue; returns whether a plan remains.
+  bool RedirectSwing(const Params& cp, const observer::AxisEstimate& ex, const Pose2& old_step,
+                     const engine::PhaseQueue& refit_only) {
+    engine::PhaseFeet& feet = queue.slot[0].feet;
+    const Pose2 new_step = feet.next_step;
+    feet.next_step = old_step;
+    const pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
+    const double u = engine::PhaseProgress(ph, ph.t + params.observer.delay);
+    if (engine::RetargetSwing(params, new_step, u, kMaxRetargetProgress, &feet)) return true;
+    queue = refit_only;
+    const bool ok = engine::ReplanSuccessor(cp, 0, ex.position, ex.velocity, true, 0.0, &queue);
+    if (ok) engine::KeepStep(0, old_step, &queue);
+    return ok;
+  }
+
+  // The correction taken or not: without a plan the uncorrected one (saved) stays and the failure
+  // is counted; the slow loop's retiming bound drops a correction that would end the phase more
+  // than observer.max_phase_shortening before its planned duration (the refit and Algorithm 1
+  // answer a persistent deviation by ever shorter phases, which walk faster than asked; the next
+  // cycle's correction is tried again). Reads planned_duration; writes queue.
+  void KeepOrRevert(bool ok, const engine::PhaseQueue& saved) {
     if (!ok) {
-      queue = saved;  // keep the uncorrected plan
+      queue = saved;
       ++queue.planning_failures;
-    } else if (planned_duration > 0.0) {
-      // the slow loop's retiming bound: a correction that would end the phase more than
-      // observer.max_phase_shortening before its planned duration is not taken (the refit and
-      // Algorithm 1 answer a persistent deviation by ever shorter phases, which walk faster than
-      // asked); the uncorrected plan stays, the next cycle's correction is tried again
+      return;
+    }
+    if (planned_duration > 0.0) {
       const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
       if (p0.t_e - p0.t_b < planned_duration - params.observer.max_phase_shortening) {
         queue = saved;
@@ -513,272 +829,152 @@ struct WalkingEngine::Impl {
     }
   }
 
-  MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
-    const auto t_start = std::chrono::steady_clock::now();
-    AdvanceParamChange();
-    const double dt = params.cycle_time;
-    MotionOutput out;
-    WalkDebug& debug = out.debug;
+  // 3. Correct, beyond the paper: the fast loop, a capture step within the running swing
+  // (push_reaction.h), from this cycle's measured deviation e = x_m − x_e − bias. Reads debug's
+  // com_measured and com_expected; writes queue, reaction.
+  void FastLoop(bool measurement_ok, const WalkDebug& debug) {
+    if (!params.observer.enabled || queue.count == 0) return;
+    const Eigen::Vector2d bias =
+        params.observer.bias_time_constant > 0.0 ? innovation_bias : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d e(debug.com_measured[0] - debug.com_expected[0] - bias.x(),
+                            debug.com_measured[1] - debug.com_expected[1] - bias.y());
+    engine::ReactToPush(params, e, measurement_ok, phase_id, &queue, &reaction);
+  }
 
-    // the request: checked at the boundary; an invalid one leaves the last valid one in force
-    const engine::RequestVerdict verdict =
-        engine::ValidateRequest(params.planner, walk_request, &request_in_force);
-    if (verdict.error != engine::RequestError::kNone) {
-      debug.faults |= kFaultRequest;
-      ++rejected_requests;
-    }
-
-    // sense: check the frame, torso orientation, measured CoM
-    engine::SensorFallback fallback;
-    fallback.q = initialized ? last_q : FromLola(frame.joint_position);
-    fallback.roll = commanded_roll;
-    fallback.pitch = commanded_pitch;
-    fallback.last_time = initialized ? last_frame_time : -1e300;
-    if (!initialized) {
-      // a first frame without usable joints starts from the stand posture itself
-      for (int i = 0; i < kNumJoints; ++i) {
-        if (!std::isfinite(fallback.q[i])) fallback.q[i] = stand_q[i];
-      }
-    }
-    engine::CheckedSensors sensors = engine::CheckSensorFrame(model, frame, fallback);
-    // a frame repeated bit for bit while walking is stale (kFrozenFrameRepeats, motion_output.h);
-    // only the repeats while the robot walks and its targets move count (a frame frozen in the
-    // stand is caught once it walks; the last cycles of a stop phase move by less than an
-    // encoder step, body::kJointEncoderStep)
-    const int repeats = engine::CountFrameRepeats(frame, &frame_repeats);
-    if (!initialized || walk_state == WalkState::kStanding ||
-        !(target_motion > body::kJointEncoderStep)) {
-      frame_repeats.repeats = 0;
-    } else if (repeats > kFrozenFrameRepeats) {
-      engine::DiscardStaleMeasurement(fallback, &sensors);
-      ++frozen_frames;
-    }
-    if (!(sensors.faults & kFaultTime)) last_frame_time = frame.time;
-    double roll = sensors.torso_angles[0], pitch = sensors.torso_angles[1];
-    if (params.observer.orientation_source == 1 && sensors.imu_valid) {
-      observer::UpdateOrientation(sensors.gyroscope, sensors.accelerometer, dt,
-                                  params.pendulum.gravity, params.observer.orientation_filter_gain,
-                                  &orientation);
-      roll = orientation.roll;
-      pitch = orientation.pitch;
-    }
-    // the gyro's heading rate (its bias estimated standing and walking in place); standing, the
-    // rotation it still sees (the walk's last turn, the servos lagging) goes into the odometry
-    if (params.observer.gyro_odometry) {
-      const double standing_turn =
-          observer::UpdateGyroYaw(sensors.gyroscope, roll, pitch, dt, sensors.imu_valid,
-                                  GyroMotionNow(), kGyroBias, &gyro_yaw);
-      if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
-    }
-    const engine::MeasuredCom measured = engine::MeasureCom(model, sensors.q, roll, pitch);
-    debug.feet_measured = measured.X_LR;
-    const bool measurement_ok = !(sensors.faults & (kFaultJointPosition | kFaultImu));
-
-    if (!initialized) {
-      initialized = true;
-      // the targets never leave the joint limits, from the first cycle: a measured posture
-      // beyond them (the check accepts 0.2 rad past a limit) starts from the nearest limit
-      initial_q = sensors.q;
-      body::ClampToLimits(model, &initial_q);
-      blend = 0.0;
-      last_q = initial_q;
-      last_output = ToLola(initial_q);
-    }
-
-    // the request, latched in the odometry frame
-    planner::LatchRequest(request_in_force, RobotFrame(), &request);
-    // walking straight in the speed mode: the heading held on the odometry's (heading_hold.h;
-    // closed loop only: open loop is the model alone, no gyro feedback)
-    request.speed.theta = odometry::HeadingHoldTurn(
-        params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
-        request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
-        request.speed, RobotFrame().theta, &heading_hold);
-
-    // beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation
-    const bool push_hold = engine::UpdatePushGate(
-        params.reaction, reaction.have_last ? reaction.e : Eigen::Vector2d::Zero(), dt, &push_gate);
-
-    // advance the in-sync phase; hand over at the support change
-    if (walk_state == WalkState::kStanding) {
-      if (blend >= 1.0 && planner::WantsToWalk(params.planner, request, RobotFrame())) {
-        const SupportLeg first_swing = planner::FirstSwingLeg(request, RobotFrame());
-        planner = planner::PlannerState{};
-        if (engine::StartWalk(params, first_swing, stand_com, NominalDuration(), &queue)) {
-          walk_state = WalkState::kStarting;
-          observer::StartGyroStep(&gyro_yaw);
-          ++phase_id;
-        }
-      }
-    } else {
-      pendulum::PendulumPhase& ph = queue.slot[0].pendulum;
-      ph.t += dt;
-      if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
-        const double overshoot = ph.t - ph.t_e;
-        UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok && !push_hold);
-        sideways_T_landing = sideways_T_next;
-        X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
-        engine::ShiftQueue(&queue);
-        queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
-        planned_duration = queue.slot[0].pendulum.t_e - queue.slot[0].pendulum.t_b;
-        ++phase_id;
-      } else if (ph.type == PhaseType::kStop && ph.t >= ph.t_e) {
-        // at rest: stand where the stop phase left the CoM; the torso's turn over the stop phase
-        // (the feet stand: what the gyro saw is the last step's lagging turn) into the odometry
-        if (params.observer.gyro_odometry) {
-          const observer::GyroStep gyro = observer::TakeGyroStep(dt, kGyroBias, &gyro_yaw);
-          if (gyro.valid && std::abs(gyro.yaw) <= odometry::kMaxGyroDeviation) {
-            X_WQ.theta = WrapAngle(X_WQ.theta + gyro.yaw);
-          }
-        }
-        stand_com = engine::EvalCom(ph, ph.t_e).p_QC;
-        queue.count = 0;
-        walk_state = WalkState::kStanding;
-        ++phase_id;
-      }
-      if (queue.count > 0) {
-        switch (queue.slot[0].pendulum.type) {
-          case PhaseType::kStart:
-            walk_state = WalkState::kStarting;
-            break;
-          case PhaseType::kWalk:
-            walk_state = WalkState::kWalking;
-            break;
-          case PhaseType::kStop:
-            walk_state = WalkState::kStopping;
-            break;
-        }
-      }
-    }
-
-    // observe and correct the in-sync phase
-    double u_obs = 0.0;
-    if (queue.count > 0) {
-      const engine::PhaseSlot& s0 = queue.slot[0];
-      u_obs = engine::PhaseProgress(s0.pendulum, s0.pendulum.t);
-      const pendulum::ComState expected = engine::EvalCom(s0.pendulum, s0.pendulum.t);
-      const int side = s0.pendulum.support == SupportLeg::kRight ? 1 : 0;
-      const Eigen::Vector2d c = engine::SupportSolePoint(params, s0.pendulum.support);
-      const double alpha = engine::FrameRotation(s0.feet.step.theta, u_obs);
-      // the support sole sits at R(α) c with yaw α in Q(u) (gait_geometry.h)
-      const Eigen::Vector2d x_m = Eigen::Rotation2Dd(alpha) * (c + measured.p_SC[side].head<2>());
-      // beyond the paper: the constant part of the error is a bias, not a motion to correct
-      const Eigen::Vector2d raw = x_m - expected.p_QC;
-      const double tau = params.observer.bias_time_constant;
-      if (tau > 0.0 && s0.pendulum.type == PhaseType::kWalk && measurement_ok && !push_hold) {
-        innovation_bias += std::min(1.0, dt / tau) * (raw - innovation_bias);
-      }
-      // the slow loop: the persistent offset, which the commanded CoM absorbs (slow_loop.h)
-      if (params.observer.enabled && s0.pendulum.type == PhaseType::kWalk && measurement_ok &&
-          !push_hold) {
-        observer::UpdateComOffset(raw, dt, params.observer.offset_time_constant,
-                                  params.observer.max_offset, &com_offset);
-      }
-      const double e = params.observer.max_error;
-      const Eigen::Vector2d innovation =
-          (raw - (tau > 0.0 ? innovation_bias : Eigen::Vector2d::Zero())).cwiseMax(-e).cwiseMin(e);
-      debug.com_innovation = ToArray(innovation);
-      debug.com_expected = ToArray(expected.p_QC);
-      debug.com_measured = ToArray(x_m);
-      debug.com_estimated = debug.com_expected;
-      const bool commanded_crossed = s0.pendulum.t + params.observer.delay >= s0.pendulum.t_e;
-      if (params.observer.enabled && measurement_ok && s0.pendulum.type == PhaseType::kWalk &&
-          queue.count >= 2 && !commanded_crossed) {
-        Correct(innovation, expected, &debug);
-      }
-    } else {
-      debug.com_expected = ToArray(stand_com);
-      debug.com_measured =
-          ToArray(engine::SupportSolePoint(params, SupportLeg::kLeft) + measured.p_SC[0].head<2>());
-      debug.com_estimated = debug.com_expected;
-    }
-
-    // beyond the paper: the fast loop, a capture step within the running swing (push_reaction.h)
-    if (params.observer.enabled && queue.count > 0) {
-      const Eigen::Vector2d bias =
-          params.observer.bias_time_constant > 0.0 ? innovation_bias : Eigen::Vector2d::Zero();
-      const Eigen::Vector2d e(debug.com_measured[0] - debug.com_expected[0] - bias.x(),
-                              debug.com_measured[1] - debug.com_expected[1] - bias.y());
-      engine::ReactToPush(params, e, measurement_ok, phase_id, &queue, &reaction);
-    }
-
-    // plan: once the commanded time passes the support change, the step after it is needed
-    const double delay = params.observer.delay;
-    if (queue.count == 2 && queue.slot[0].pendulum.type != PhaseType::kStop &&
-        queue.slot[0].pendulum.t + delay >= queue.slot[0].pendulum.t_e &&
+  // 4. Plan: once the commanded time passes the in-sync phase's support change, slot 1 is being
+  // commanded and the phase after it (slot 2, where slot 1's swing foot lands) is needed
+  // (PlanAhead). Writes queue, planner, request and what PlanAhead writes.
+  void PlanWhenDue() {
+    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+    if (queue.count == 2 && p0.type != PhaseType::kStop && p0.t + params.observer.delay >= p0.t_e &&
         queue.slot[1].pendulum.type != PhaseType::kStop) {
       PlanAhead();
     }
+  }
 
-    // control: the commanded CoM observer.delay ahead (eq. 21), the feet and the torso at that time
+  // What Control commands: the posture target, and the phase it is in (phase_id + 1 once the
+  // commanded time has crossed the in-sync phase's support change, frame_shift the step into that
+  // phase's frame).
+  struct Command {
     engine::PostureTarget target;
-    int commanded_id = phase_id;
-    Eigen::Vector3d frame_shift = Eigen::Vector3d::Zero();  // step into the commanded frame
-    if (queue.count > 0) {
-      const engine::PhaseSlot& s0 = queue.slot[0];
-      const engine::PhaseSlot& s1 = queue.slot[queue.count >= 2 ? 1 : 0];
-      const pendulum::ComState predicted = pendulum::PredictCom(s0.pendulum, s1.pendulum, delay);
-      debug.com_target = ToArray(predicted.p_QC);
-      const double tau = s0.pendulum.t + delay;
-      const bool crossed =
-          s0.pendulum.type != PhaseType::kStop && tau >= s0.pendulum.t_e && queue.count >= 2;
-      const engine::PhaseSlot& sc = crossed ? s1 : s0;
-      const double tau_c = crossed ? s1.pendulum.t_b + (tau - s0.pendulum.t_e) : tau;
-      const Eigen::Vector2d p_C =
-          predicted.p_QC - (crossed ? s1.pendulum.s : Eigen::Vector2d::Zero());
-      const double u = engine::PhaseProgress(sc.pendulum, tau_c);
-      const engine::FeetPoses feet = engine::CalcFeetPoses(params, sc.feet, u);
-      target.left = feet.left;
-      target.right = feet.right;
-      const double lift = sc.pendulum.type == PhaseType::kWalk ? engine::LiftProfile(u) : 0.0;
-      target.p_FC = {p_C.x(), p_C.y(),
-                     params.stance.com_height + params.body_motion.com_lift * lift};
-      if (crossed) {
-        commanded_id = phase_id + 1;
-        frame_shift << s1.pendulum.s.x(), s1.pendulum.s.y(), 0.0;
-      }
-    } else {
-      // stand: the resting CoM drifts back to the stand frame's origin (midway between the feet,
-      // pendulum.pivot_x ahead of the soles' origins)
-      const double max_move = kStandRecentreSpeed * dt;
-      stand_com -= stand_com.cwiseMax(-max_move).cwiseMin(max_move);
-      // the slow loop's offset fades the same way: the stand is the stand posture
-      com_offset.offset -= com_offset.offset.cwiseMax(-max_move).cwiseMin(max_move);
-      engine::PhaseFeet feet;  // both feet down where the stand frame puts them
-      feet.swing = false;
-      const engine::FeetPoses poses = engine::CalcFeetPoses(params, feet, 0.0);
-      target.left = poses.left;
-      target.right = poses.right;
-      target.p_FC = {stand_com.x(), stand_com.y(), params.stance.com_height};
-      debug.com_target = ToArray(stand_com);
-    }
-    // the slow loop: the commanded CoM absorbs the persistent offset (zero when off)
-    target.p_FC.x() -= com_offset.offset.x();
-    target.p_FC.y() -= com_offset.offset.y();
-    // the slow loop's heat relief: a hot knee gets a higher stance (slow_loop.h; zero when off)
-    const ObserverParams& ob = params.observer;
-    observer::UpdateHeatRelief(ob.enabled ? observer::HottestKnee(frame.joint_temperature)
-                                          : std::numeric_limits<double>::quiet_NaN(),
-                               dt, ob.heat_relief_start_c, ob.heat_relief_full_c,
-                               ob.heat_relief_height, &heat_relief);
-    target.p_FC.z() += heat_relief.raise_m;
-    target.torso_yaw = 0.5 * (target.left.yaw + target.right.yaw);
-    target.torso_pitch = params.stance.torso_pitch;
-    target.torso_roll = engine::CalcTorsoRoll(params.body_motion, target);
-    target.arm_swing =
-        params.body_motion.arm_swing_per_step * 0.5 * (target.right.x - target.left.x);
-    UpdateUpperBody(target.arm_swing);
-    target.has_upper_body = true;
-    target.upper_body = upper_q;
+    int phase_id = 0;
+    Eigen::Vector3d frame_shift = Eigen::Vector3d::Zero();  // [m]
+  };
 
-    // act: CoM placement and leg IK (warm-started from the last cycle, moved into this frame)
-    if (commanded_id != commanded_phase_id) {
-      if (commanded_id == commanded_phase_id + 1) {
-        p_FT -= frame_shift;  // the new commanded frame sits at its step in the old one
+  // 5. Control: the commanded CoM, the feet and the torso observer.delay ahead of the in-sync
+  // phase (CommandWalk) or the stand (CommandStand), then what every posture gets (CommandBody).
+  // Reads the frame's joint temperatures (the heat relief); writes debug->com_target and what the
+  // three write.
+  Command Control(const LolaJointArray& joint_temperature, WalkDebug* debug) {
+    Command c;
+    c.phase_id = phase_id;
+    if (queue.count > 0) {
+      CommandWalk(&c, debug);
+    } else {
+      CommandStand(&c.target, debug);
+    }
+    CommandBody(joint_temperature, &c.target);
+    return c;
+  }
+
+  // The walk's command (eq. 21): the CoM observer.delay ahead, crossing into slot 1 once the
+  // commanded time passes the support change (then in slot 1's frame), the feet at that time
+  // (gait_geometry.h, swing_trajectory.h: raised-cosine move and lift) and the CoM's lift with
+  // the swing. Reads queue; writes *c, debug->com_target.
+  void CommandWalk(Command* c, WalkDebug* debug) const {
+    const double delay = params.observer.delay;
+    const engine::PhaseSlot& s0 = queue.slot[0];
+    const engine::PhaseSlot& s1 = queue.slot[queue.count >= 2 ? 1 : 0];
+    const pendulum::ComState predicted = pendulum::PredictCom(s0.pendulum, s1.pendulum, delay);
+    debug->com_target = ToArray(predicted.p_QC);
+    const double tau = s0.pendulum.t + delay;
+    const bool crossed =
+        s0.pendulum.type != PhaseType::kStop && tau >= s0.pendulum.t_e && queue.count >= 2;
+    const engine::PhaseSlot& sc = crossed ? s1 : s0;
+    const double tau_c = crossed ? s1.pendulum.t_b + (tau - s0.pendulum.t_e) : tau;
+    const Eigen::Vector2d p_C =
+        predicted.p_QC - (crossed ? s1.pendulum.s : Eigen::Vector2d::Zero());
+    const double u = engine::PhaseProgress(sc.pendulum, tau_c);
+    const engine::FeetPoses feet = engine::CalcFeetPoses(params, sc.feet, u);
+    engine::PostureTarget& target = c->target;
+    target.left = feet.left;
+    target.right = feet.right;
+    const double lift = sc.pendulum.type == PhaseType::kWalk ? engine::LiftProfile(u) : 0.0;
+    target.p_FC = {p_C.x(), p_C.y(), params.stance.com_height + params.body_motion.com_lift * lift};
+    if (crossed) {
+      c->phase_id = phase_id + 1;
+      c->frame_shift << s1.pendulum.s.x(), s1.pendulum.s.y(), 0.0;
+    }
+  }
+
+  // The stand's command: both feet down where the stand frame puts them, the resting CoM drifting
+  // back to the stand frame's origin (midway between the feet, pendulum.pivot_x ahead of the
+  // soles' origins) and the slow loop's offset fading the same way (the stand is the stand
+  // posture). Writes stand_com, com_offset, *target, debug->com_target.
+  void CommandStand(engine::PostureTarget* target, WalkDebug* debug) {
+    const double max_move = kStandRecentreSpeed * params.cycle_time;
+    stand_com -= stand_com.cwiseMax(-max_move).cwiseMin(max_move);
+    com_offset.offset -= com_offset.offset.cwiseMax(-max_move).cwiseMin(max_move);
+    engine::PhaseFeet feet;
+    feet.swing = false;
+    const engine::FeetPoses poses = engine::CalcFeetPoses(params, feet, 0.0);
+    target->left = poses.left;
+    target->right = poses.right;
+    target->p_FC = {stand_com.x(), stand_com.y(), params.stance.com_height};
+    debug->com_target = ToArray(stand_com);
+  }
+
+  // What every posture gets: the slow loop's CoM offset absorbed and its heat relief (a hot knee
+  // gets a higher stance; slow_loop.h; both zero when off), the torso's yaw (the feet's mean),
+  // pitch and roll (section 4: tied to the lateral CoM offset), the arm swing, the head and the
+  // arms (UpdateUpperBody). Writes heat_relief, upper_q, upper_follows_own, *target.
+  void CommandBody(const LolaJointArray& joint_temperature, engine::PostureTarget* target) {
+    const ObserverParams& ob = params.observer;
+    target->p_FC.x() -= com_offset.offset.x();
+    target->p_FC.y() -= com_offset.offset.y();
+    observer::UpdateHeatRelief(ob.enabled ? observer::HottestKnee(joint_temperature)
+                                          : std::numeric_limits<double>::quiet_NaN(),
+                               params.cycle_time, ob.heat_relief_start_c, ob.heat_relief_full_c,
+                               ob.heat_relief_height, &heat_relief);
+    target->p_FC.z() += heat_relief.raise_m;
+    target->torso_yaw = 0.5 * (target->left.yaw + target->right.yaw);
+    target->torso_pitch = params.stance.torso_pitch;
+    target->torso_roll = engine::CalcTorsoRoll(params.body_motion, *target);
+    target->arm_swing =
+        params.body_motion.arm_swing_per_step * 0.5 * (target->right.x - target->left.x);
+    UpdateUpperBody(target->arm_swing);
+    target->has_upper_body = true;
+    target->upper_body = upper_q;
+  }
+
+  // 6. Act: the joint angles that put the whole-body CoM on the target (PlaceCom), the closed
+  // loop's feedback into the joints (AddJointFeedback), the motors' speed limit
+  // (LimitJointRates), the first second's blend from the measured posture (BlendIntoOutput).
+  // Writes commanded_roll, commanded_pitch, out->joint_target, out->stiffness and what the four
+  // write.
+  void Act(const engine::CheckedSensors& sensors, const Command& c, MotionOutput* out) {
+    JointArray q = PlaceCom(c, &out->debug);
+    AddJointFeedback(sensors, &q);
+    LimitJointRates(&q, &out->debug);
+    commanded_roll = c.target.torso_roll;
+    commanded_pitch = c.target.torso_pitch;
+    BlendIntoOutput(q, out);
+  }
+
+  // The CoM placement and leg IK (posture.h, com_placement.h, leg_ik.h), warm-started from the
+  // last joint targets and the last torso position, moved into this cycle's commanded frame (cold
+  // after a jump by more than one phase). Writes p_FT, p_FT_valid, commanded_phase_id,
+  // debug->faults (kFaultIkUnreachable).
+  JointArray PlaceCom(const Command& c, WalkDebug* debug) {
+    if (c.phase_id != commanded_phase_id) {
+      if (c.phase_id == commanded_phase_id + 1) {
+        p_FT -= c.frame_shift;  // the new commanded frame sits at its step in the old one
       } else {
         p_FT_valid = false;
       }
-      commanded_phase_id = commanded_id;
+      commanded_phase_id = c.phase_id;
     }
+    const engine::PostureTarget& target = c.target;
     if (!p_FT_valid) {
       p_FT = body::ColdStartTorsoPosition(
           model, target.p_FC,
@@ -788,80 +984,103 @@ struct WalkingEngine::Impl {
     JointArray q = last_q;
     const body::ComPlacementResult placed =
         engine::SolvePosture(model, params.stance, target, &p_FT, &q);
-    if (placed.ik_status == body::IkStatus::kUnreachable) debug.faults |= kFaultIkUnreachable;
+    if (placed.ik_status == body::IkStatus::kUnreachable) debug->faults |= kFaultIkUnreachable;
+    return q;
+  }
 
-    // beyond the paper: torso rate feedback into the support ankle (part of the closed loop:
-    // observer.enabled = false is the model alone, without any sensor feedback)
-    if (params.observer.enabled && sensors.imu_valid && queue.count > 0 &&
-        (params.observer.gyro_ankle_pitch_gain != 0.0 ||
-         params.observer.gyro_ankle_roll_gain != 0.0)) {
-      const bool left = queue.slot[0].pendulum.support != SupportLeg::kRight;
+  // Beyond the paper, the closed loop's feedback into the joints (observer.enabled = false is the
+  // model alone, without any sensor feedback): the torso's rate into the support ankle
+  // (observer.gyro_ankle_*_gain) and the fast loop's hip strategy (push_reaction.h). Writes *q,
+  // reaction.
+  void AddJointFeedback(const engine::CheckedSensors& sensors, JointArray* q) {
+    const ObserverParams& ob = params.observer;
+    if (!ob.enabled || queue.count == 0) return;
+    const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
+    if (sensors.imu_valid && (ob.gyro_ankle_pitch_gain != 0.0 || ob.gyro_ankle_roll_gain != 0.0)) {
+      const bool left = p0.support != SupportLeg::kRight;
       const Joint ap = left ? Joint::kLAnklePitch : Joint::kRAnklePitch;
       const Joint ar = left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll;
-      q[Index(ap)] += params.observer.gyro_ankle_pitch_gain * sensors.gyroscope[1];
-      q[Index(ar)] += params.observer.gyro_ankle_roll_gain * sensors.gyroscope[0];
-      body::ClampToLimits(model, &q);
+      (*q)[Index(ap)] += ob.gyro_ankle_pitch_gain * sensors.gyroscope[1];
+      (*q)[Index(ar)] += ob.gyro_ankle_roll_gain * sensors.gyroscope[0];
+      body::ClampToLimits(model, q);
     }
-    // beyond the paper: the fast loop's hip strategy (push_reaction.h)
-    if (params.observer.enabled && queue.count > 0 && params.reaction.hip_roll_gain != 0.0) {
-      const double hip = engine::HipRollOffset(
-          params.reaction, engine::SideSign(queue.slot[0].pendulum.support), sensors.gyroscope[0],
-          sensors.imu_valid && queue.slot[0].pendulum.type == PhaseType::kWalk, &reaction);
-      q[Index(Joint::kLHipRoll)] += hip;
-      q[Index(Joint::kRHipRoll)] += hip;
-      body::ClampToLimits(model, &q);
+    if (params.reaction.hip_roll_gain != 0.0) {
+      const double hip =
+          engine::HipRollOffset(params.reaction, engine::SideSign(p0.support), sensors.gyroscope[0],
+                                sensors.imu_valid && p0.type == PhaseType::kWalk, &reaction);
+      (*q)[Index(Joint::kLHipRoll)] += hip;
+      (*q)[Index(Joint::kRHipRoll)] += hip;
+      body::ClampToLimits(model, q);
     }
-    // safety: no joint target moves faster than its motor's no-load speed
+  }
+
+  // Safety: no joint target moves faster than its motor's no-load speed (kFaultRateLimited when it
+  // slows one); the shared HipYawPitch is one joint. Writes *q, last_q, debug's
+  // rate_limited_joints and faults.
+  void LimitJointRates(JointArray* q, WalkDebug* debug) {
+    JointArray& qa = *q;
     std::uint32_t limited = 0;
     for (int i = 0; i < kNumJoints; ++i) {
       const double step = max_joint_step[i];
-      const double d = q[i] - last_q[i];
+      const double d = qa[i] - last_q[i];
       if (std::abs(d) > step) {
-        q[i] = last_q[i] + (d > 0.0 ? step : -step);
+        qa[i] = last_q[i] + (d > 0.0 ? step : -step);
         ++limited;
       }
     }
-    q[Index(Joint::kRHipYawPitch)] = q[Index(Joint::kLHipYawPitch)];
-    debug.rate_limited_joints = limited;
-    if (limited > 0) debug.faults |= kFaultRateLimited;
-    last_q = q;
-    commanded_roll = target.torso_roll;
-    commanded_pitch = target.torso_pitch;
+    qa[Index(Joint::kRHipYawPitch)] = qa[Index(Joint::kLHipYawPitch)];
+    debug->rate_limited_joints = limited;
+    if (limited > 0) debug->faults |= kFaultRateLimited;
+    last_q = qa;
+  }
 
-    // the first second blends from the measured posture
+  // The joint targets that go out: the first second blends from the measured posture
+  // (kInitialBlendDuration), within the joint limits; the stiffness per group. Writes blend,
+  // out->joint_target, out->stiffness.
+  void BlendIntoOutput(const JointArray& q, MotionOutput* out) {
     JointArray q_out = q;
     if (blend < 1.0) {
-      blend = std::min(1.0, blend + dt / kInitialBlendDuration);
+      blend = std::min(1.0, blend + params.cycle_time / kInitialBlendDuration);
       const double b = engine::Blend(blend);
       for (int i = 0; i < kNumJoints; ++i) q_out[i] = initial_q[i] + b * (q[i] - initial_q[i]);
     }
     body::ClampToLimits(model, &q_out);  // a no-op but for rounding: the targets are within
-    out.joint_target = ToLola(q_out);
-    out.stiffness = stiffness;
+    out->joint_target = ToLola(q_out);
+    out->stiffness = stiffness;
+  }
 
-    // odometry from the executed steps, its covariance and the upcoming odometry
+  // The odometry from the executed steps: the robot's frame now, its motion since the last cycle,
+  // the covariances and the upcoming odometry (WriteOdometryModel). Writes odometry and out's
+  // odometry fields.
+  void WriteOdometry(MotionOutput* out) {
     const Pose2 X_WR = RobotFrame();
-    out.odometry_delta = Compose(Inverse(odometry), X_WR);
+    out->odometry_delta = Compose(Inverse(odometry), X_WR);
     odometry = X_WR;
-    out.odometry = odometry;
-    WriteOdometryModel(&out);
+    out->odometry = odometry;
+    WriteOdometryModel(out);
+  }
 
-    // the rest of the output
-    out.state = walk_state;
-    out.phase = u_obs;
+  // The rest of the output: the walk state, the in-sync phase's progress u, the stability class
+  // (stability.h: the torso's tilt and the CoM's error), whether another motion may take over,
+  // the in-sync pendulum's debug values, the sensor fault bits and the planning failures. Writes
+  // *out.
+  void WriteStatus(const Sensed& s, double u, MotionOutput* out) const {
+    WalkDebug& debug = out->debug;
+    out->state = walk_state;
+    out->phase = u;
     engine::StabilityInput balance;
-    balance.imu_valid = sensors.imu_valid && !(sensors.faults & kFaultImu);
-    balance.roll = roll;
-    balance.pitch = pitch;
+    balance.imu_valid = s.sensors.imu_valid && !(s.sensors.faults & kFaultImu);
+    balance.roll = s.roll;
+    balance.pitch = s.pitch;
     balance.pitch_held = params.stance.torso_pitch;
-    balance.joints_valid = measurement_ok;
+    balance.joints_valid = s.measurement_ok;
     balance.com_error = Eigen::Vector2d(debug.com_measured[0] - debug.com_expected[0],
                                         debug.com_measured[1] - debug.com_expected[1]);
-    out.stability = engine::ClassifyStability(balance);
-    out.leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
+    out->stability = engine::ClassifyStability(balance);
+    out->leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
     if (queue.count > 0) {
       const engine::PhaseSlot& s0 = queue.slot[0];
-      out.support_leg =
+      out->support_leg =
           s0.pendulum.type == PhaseType::kWalk ? s0.pendulum.support : SupportLeg::kBoth;
       debug.pivot = ToArray(s0.pendulum.r);
       debug.x0 = ToArray(s0.pendulum.x0);
@@ -872,19 +1091,25 @@ struct WalkingEngine::Impl {
       debug.step = s0.feet.step;
       debug.next_step = s0.feet.next_step;
     }
-    debug.faults |= sensors.faults;
+    debug.faults |= s.sensors.faults;
     debug.planning_failures = static_cast<std::uint32_t>(queue.planning_failures);
+  }
 
-    // the last guard: nothing non-finite ever leaves the engine (no known input gets here)
-    if (!IsFinite(out) || !IsFinite(planner.speed) || !IsFinite(X_WQ)) {
-      GuardNonFinite(&out);
+  // The last guard: nothing non-finite ever leaves the engine (no known input gets here;
+  // GuardNonFinite), else these targets are the last good ones; then the counters and the cycle's
+  // cost since t_start. Writes target_motion, last_output, last_odometry, fault_count, debug's
+  // counters and cycle_cost_us.
+  void Guard(std::chrono::steady_clock::time_point t_start, MotionOutput* out) {
+    WalkDebug& debug = out->debug;
+    if (!IsFinite(*out) || !IsFinite(planner.speed) || !IsFinite(X_WQ)) {
+      GuardNonFinite(out);
     } else {
       target_motion = 0.0;
       for (int j = 0; j < kNumLolaJoints; ++j) {
-        target_motion = std::max(target_motion, std::abs(out.joint_target[j] - last_output[j]));
+        target_motion = std::max(target_motion, std::abs(out->joint_target[j] - last_output[j]));
       }
-      last_output = out.joint_target;
-      last_odometry = out.odometry;
+      last_output = out->joint_target;
+      last_odometry = out->odometry;
     }
     if (debug.faults != kFaultNone) ++fault_count;
     debug.fault_count = fault_count;
@@ -894,6 +1119,35 @@ struct WalkingEngine::Impl {
     debug.cycle_cost_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_start)
             .count();
+  }
+
+  // One cycle (doc/engine.md "One cycle"): a waiting parameter change, then the stages in order
+  // (0 request, 1 sense, 2 observe, 3 correct, 4 plan, 5 control, 6 act), then the output and its
+  // last guard. Allocation-free, no I/O, no exceptions.
+  MotionOutput Update(const SensorFrame& frame, const WalkRequest& walk_request) {
+    const auto t_start = std::chrono::steady_clock::now();
+    AdvanceParamChange();
+    MotionOutput out;
+    // 0. request, 1. sense
+    CheckRequest(walk_request, &out.debug);
+    const engine::CheckedSensors sensors = CheckFrame(frame);
+    const Sensed sensed = Sense(sensors, &out.debug);
+    if (!initialized) StartFromMeasuredPosture(sensed.sensors.q);
+    TakeRequest();
+    // 2. observe, 3. correct
+    const bool push_hold = PushGateHolds();
+    AdvancePhase(sensed, push_hold);
+    const Observation obs = Observe(sensed, push_hold, &out.debug);
+    if (obs.correct) Correct(EstimateCom(obs.innovation, obs.expected, &out.debug));
+    FastLoop(sensed.measurement_ok, out.debug);
+    // 4. plan, 5. control, 6. act
+    PlanWhenDue();
+    const Command command = Control(frame.joint_temperature, &out.debug);
+    Act(sensed.sensors, command, &out);
+    // the output and its last check
+    WriteOdometry(&out);
+    WriteStatus(sensed, obs.u, &out);
+    Guard(t_start, &out);
     return out;
   }
 
