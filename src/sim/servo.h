@@ -29,12 +29,7 @@
 // no armature) and the motor turns its rotor, of inertia `armature`, under its own torque. At an
 // edge of the band, pushing into it, the gear is engaged: the motor's torque passes to the joint,
 // the armature is the joint's, and the motor side follows the joint. At b_l = 0 the gear is always
-// engaged and the servo is the plain one (w_motor = the joint's speed), exactly. The crossing of
-// the band is resolved within a physics step (PlanGearStep): the free motor's motion is exact
-// (FreeMotorAfter), the moment it reaches the edge is found inside the step, and the joint gets
-// the share of the step's torque and armature after it, so that the simulated play does not
-// depend on the physics step (a step-start decision engages up to one step early: a 4 ms step
-// then simulates less play than a 1 ms one; doc/simulator.md, "The default physics step").
+// engaged and the servo is the plain one (w_motor = the joint's speed), exactly.
 //
 // The motor's winding current (thermal.h, Simulator::joint_current_a) is |tau| amps_per_nm, with
 // amps_per_nm = i_stall / tau_stall = 1 / (k_t eta N): the current the motor's torque needs
@@ -120,64 +115,25 @@ struct MotorSide {
   double speed = 0.0;  ///< [rad/s]
 };
 
-/// A free motor side (no torque passes the gear) after t [s] under its own torque, exactly: the
-/// DC line J dw/dt = tau_stall (u - w / w0), clipped to the current limit s tau_stall (a constant
-/// acceleration until the line falls below the limit, then the exponential approach to u w0 with
-/// the time constant J w0 / tau_stall). A massless rotor (armature 0) takes u w0 at once; at
-/// stiffness 0 (no current) it coasts. Valid for any t >= 0, so the result does not depend on how
-/// a step is cut.
-struct FreeMotorMotion {
-  MotorSide end;         ///< the motor side after t
-  double torque = 0.0;   ///< the motor's torque at the start [N m] (its sign holds throughout)
-  double abs_int = 0.0;  ///< integral of |torque| over [0, t] [N m s]
-  double sq_int = 0.0;   ///< integral of torque^2 over [0, t] [N^2 m^2 s]
-};
-FreeMotorMotion FreeMotorAfter(const ServoParams& p, double duty, double stiffness,
-                               const MotorSide& m, double t);
+/// Whether the gear is engaged for the coming step of length dt: the motor at an edge of the dead
+/// band (angle - q_joint = +-b/2) and its torque tau pushing into that edge, or a free motor that
+/// would reach the edge in its torque's direction within the step (its travel relative to the
+/// joint, (w_motor - qd_joint) dt + tau / J dt^2 / 2, crosses the rest of the band), so that a
+/// band narrower than a step's travel is crossed at once and the model tends to the plain servo
+/// as b -> 0. Returns the edge (+1: motor ahead of the joint, -1: behind) or 0 (free: no torque
+/// passes). Always engaged (+1) for backlash 0.
+int GearEngagedEdge(const ServoParams& p, const MotorSide& m, double q_joint, double qd_joint,
+                    double tau, double dt);
 
-/// What the gear does over one physics step of length dt. The joint is held at its step's state
-/// (moving at qd_joint) and the board's duty at its step-start value (as the plain servo's); the
-/// motor side moves on its own while free (FreeMotorAfter, exact). Resolved within the step: the
-/// moment t_c at which a free motor reaches the edge of the band in its torque's direction
-/// (bisection; the offset to the edge is convex in time, so there is one root), the impact
-/// (inelastic: the motor takes the joint's speed), and whether the engaged motor's torque
-/// MotorTorque(duty, s, qd_joint) pushes into that edge: then the gear is engaged for the rest of
-/// the step; else the motor leaves the edge again, up to the opposite one. The joint gets the
-/// torque averaged over the step, (dt - t_c) / dt of the engaged torque, and that share engaged
-/// (SplitStepInertia turns it into the step's armature). So the impact time and the impulse passed
-/// do not depend on the step. At backlash 0 the gear is engaged throughout (engaged 1, the plain
-/// servo at the joint's speed, exactly); a gear at an edge whose torque pushes into it is engaged
-/// for the whole step with the plain servo's torque; as b -> 0 the crossing takes no time.
-struct GearStep {
-  int edge = 1;           ///< the edge engaged at the end of the step (+1 ahead, -1 behind), 0 free
-  double engaged = 1.0;   ///< share of the step with the gear engaged, (dt - t_c) / dt, in [0, 1]
-  double torque = 0.0;    ///< torque at the joint, mean over the step [N m]
-  double abs_mean = 0.0;  ///< mean |motor torque| over the step [N m] (for the current)
-  double sq_mean = 0.0;   ///< mean motor torque^2 over the step [N^2 m^2]
-  MotorSide free_end;     ///< a gear free at the end: the motor side after the step
-};
-/// @param q_target the servo's target [rad]; the encoder reads q_joint + p.encoder_offset.
-GearStep PlanGearStep(const ServoParams& p, double q_target, double stiffness, const MotorSide& m,
-                      double q_joint, double qd_joint, double dt);
-
-/// One Euler step for a step split at an impact or a release: the joint, of inertia M without the
-/// armature J, is free (inertia M, no motor torque) for the share 1 - f and engaged (M + J, the
-/// motor's torque tau) for f. One step with inertia M + armature and torque factor * f tau gives
-/// the split step's velocity change for any other force F and for the motor's torque:
-/// 1 / (M + armature) = (1 - f) / M + f / (M + J), factor = (M + armature) / (M + J). (The engaged
-/// share of J alone, f J with the factor 1, would pass f tau through M + f J instead of M + J:
-/// too much speed, by (M + J) / (M + f J), in every step with an impact.) f = 1: J and 1; f = 0: 0
-/// (no torque). M <= 0 (unknown): f J and 1.
-struct SplitStep {
-  double armature = 0.0;       ///< [kg m^2]
-  double torque_factor = 1.0;  ///< on GearStep::torque [-]
-};
-SplitStep SplitStepInertia(double engaged, double M, double J);
+/// Advances a free motor side (inside the band) by dt under its own torque: J dw/dt = tau, the
+/// back-EMF implicit (stable for any armature, also 0), the current limit explicit. Returns the
+/// torque the motor made [N m].
+double StepFreeMotor(const ServoParams& p, double duty, double stiffness, double dt, MotorSide* m);
 
 /// After the physics step: keeps the motor within the band of the joint (q_joint, qd_joint). An
 /// engaged gear, or a motor that reached an edge, moves with the joint (the rotor's momentum at
 /// the impact is not transferred: an inelastic stop, see doc/simulator.md).
-/// @param edge GearStep::edge of the step (0: the motor, already moved, is only kept in the band).
+/// @param edge what GearEngagedEdge returned for the step.
 void FollowJoint(const ServoParams& p, int edge, double q_joint, double qd_joint, MotorSide* m);
 
 }  // namespace lipmwalk::sim

@@ -121,7 +121,7 @@ void Simulator::Reset(const JointArray& q, const LolaJointArray& stiffness) {
   }
   for (int j = 0; j < kNumLolaJoints; ++j) {
     motor_[j] = MotorSide{ix_.qpos_adr[j] >= 0 ? d_->qpos[ix_.qpos_adr[j]] : 0.0, 0.0};
-    gear_[j] = GearStep{};
+    gear_edge_[j] = 1;
   }
   current_a_.fill(0.0);
   thermal_.Reset();
@@ -150,9 +150,8 @@ void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffne
     const Command next = extra_line_.Push(cycle_command);
     const bool changed = next.target != applied_.target || next.stiffness != applied_.stiffness;
     applied_ = next;
-    // a new command (or, at a cycle's start, the thermal derating) may engage or free a gear: its
-    // armature belongs into this step's mass matrix
-    if ((changed || i == 0) && has_backlash_ && DecideGears()) mj_step1(m_.get(), d_.get());
+    // a new command may engage or free a gear: its armature belongs into this step's mass matrix
+    if (changed && has_backlash_ && DecideGears()) mj_step1(m_.get(), d_.get());
     // invariant: mj_step1 has run for the current state (kinematics, contacts, pos/vel sensors)
     ApplyServoTorques();
     ApplyPushes();
@@ -197,15 +196,12 @@ bool Simulator::DecideGears() {
     if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
     const double q = d_->qpos[ix_.qpos_adr[j]], qd = d_->qvel[ix_.dof_adr[j]];
     const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
-    gear_[j] = PlanGearStep(p, applied_.target[j], s, motor_[j], q, qd, m_->opt.timestep);
-    // the rotor's inertia is the joint's while the gear is engaged; a step split by an impact or
-    // a release gets the split step's velocity change (SplitStepInertia), with the joint's own
-    // inertia from the last mass matrix (its diagonal, less the armature it held)
+    const double tau =
+        ComputeServoTorque(p, applied_.target[j], s, q + p.encoder_offset, motor_[j].speed);
+    gear_edge_[j] = GearEngagedEdge(p, motor_[j], q, qd, tau, m_->opt.timestep);
+    // the rotor's inertia is the joint's only while the gear is engaged
+    const double armature = gear_edge_[j] != 0 ? p.armature : 0.0;
     mjtNum& dof_armature = m_->dof_armature[ix_.dof_adr[j]];
-    const double M = d_->qM[m_->dof_Madr[ix_.dof_adr[j]]] - dof_armature;
-    const SplitStep split = SplitStepInertia(gear_[j].engaged, M, p.armature);
-    gear_[j].torque *= split.torque_factor;
-    const double armature = split.armature;
     if (dof_armature != armature) {
       dof_armature = armature;
       changed = true;
@@ -215,6 +211,7 @@ bool Simulator::DecideGears() {
 }
 
 void Simulator::ApplyServoTorques() {
+  const double dt = m_->opt.timestep;
   for (int j = 0; j < kNumLolaJoints; ++j) {
     // the gear's viscous friction, at the joint speed (with and without backlash)
     if (ix_.dof_adr[j] >= 0) {
@@ -226,22 +223,23 @@ void Simulator::ApplyServoTorques() {
     const double q = d_->qpos[ix_.qpos_adr[j]], qd = d_->qvel[ix_.dof_adr[j]];
     // the board closes its loop on the encoder (joint side, with its calibration offset) and
     // limits the current to the commanded stiffness, derated when the motor is hot
+    const double duty = ServoDuty(p, applied_.target[j], q + p.encoder_offset);
+    const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
+    double tau = 0.0;
     if (p.backlash <= 0.0) {
-      const double duty = ServoDuty(p, applied_.target[j], q + p.encoder_offset);
-      const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
-      const double tau = MotorTorque(p, duty, s, qd);
+      tau = MotorTorque(p, duty, s, qd);
       d_->ctrl[a] = tau;
-      const double i = std::abs(tau) * p.amps_per_nm;
-      current_abs_sum_[j] += i;
-      current_sq_sum_[j] += i * i;
+    } else if (gear_edge_[j] != 0) {
+      tau = MotorTorque(p, duty, s, motor_[j].speed);
+      d_->ctrl[a] = tau;
     } else {
-      // play: the step's gear plan (DecideGears), the torque passed averaged over the step; the
-      // winding current is the motor's, free or engaged
-      const GearStep& g = gear_[j];
-      d_->ctrl[a] = g.torque;
-      current_abs_sum_[j] += g.abs_mean * p.amps_per_nm;
-      current_sq_sum_[j] += g.sq_mean * p.amps_per_nm * p.amps_per_nm;
+      // inside the dead band: the motor turns its rotor alone
+      tau = StepFreeMotor(p, duty, s, dt, &motor_[j]);
+      d_->ctrl[a] = 0.0;
     }
+    const double i = std::abs(tau) * p.amps_per_nm;
+    current_abs_sum_[j] += i;
+    current_sq_sum_[j] += i * i;
   }
 }
 
@@ -250,9 +248,7 @@ void Simulator::FinishServoStep() {
   for (int j = 0; j < kNumLolaJoints; ++j) {
     const ServoParams& p = servo_[j];
     if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
-    // a gear free at the end of the step: its motor moved on its own (PlanGearStep)
-    if (gear_[j].edge == 0) motor_[j] = gear_[j].free_end;
-    FollowJoint(p, gear_[j].edge, d_->qpos[ix_.qpos_adr[j]], d_->qvel[ix_.dof_adr[j]], &motor_[j]);
+    FollowJoint(p, gear_edge_[j], d_->qpos[ix_.qpos_adr[j]], d_->qvel[ix_.dof_adr[j]], &motor_[j]);
   }
 }
 

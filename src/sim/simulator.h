@@ -151,9 +151,8 @@ class Simulator {
     LolaJointArray stiffness{};
   };
 
-  /// Plans each geared joint's coming physics step (PlanGearStep: the torque passed and the
-  /// engaged share) and sets its armature (the engaged share of it, which mj_step1 puts into the
-  /// mass matrix); returns whether an armature changed.
+  /// Sets each geared joint's engagement for the coming physics step, and its armature (which
+  /// mj_step1 puts into the mass matrix); returns whether an armature changed.
   bool DecideGears();
   /// The servo torques of one physics step (free motors advance inside their dead band).
   void ApplyServoTorques();
@@ -171,7 +170,7 @@ class Simulator {
   std::array<ServoParams, kNumJoints> servo_{};
   bool has_backlash_ = false;
   std::array<MotorSide, kNumLolaJoints> motor_{};
-  std::array<GearStep, kNumLolaJoints> gear_{};          ///< PlanGearStep for the coming step
+  std::array<int, kNumLolaJoints> gear_edge_{};          ///< GearEngagedEdge for the coming step
   LolaJointArray motor_torque_{};                        ///< the motors' torque this step [N m]
   LolaJointArray current_sq_sum_{}, current_abs_sum_{};  ///< over the cycle's steps
   LolaJointArray current_a_{};

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <vector>
 
 #include "core/body/nao_data.h"
@@ -144,164 +143,52 @@ GTEST_TEST(ServoTest, StiffnessCapsTheTorqueAtStiffnessTimesTheLimit) {
   EXPECT_EQ(MotorTorque(p, 1.0, -1.0, 0.0), 0.0);
 }
 
-// Inside the dead band the gear passes no torque; at an edge, pushing into it, it does, for the
-// whole step and with the plain servo's torque.
+// Inside the dead band the gear passes no torque; at an edge, pushing into it, it does.
 GTEST_TEST(ServoTest, NoTorquePassesTheGearInsideTheDeadBand) {
   ServoParams p = KneeLike();
   p.backlash = 0.02;
   const MotorSide centre{0.3, 0.0}, ahead{0.31, 0.0}, behind{0.29, 0.0};
   const double dt = 0.002;
-  // targets 0.3 -+ 0.0336: duty -+0.336, the DC line's torque at rest -+2 N m
-  const double up = 0.3 + 2.0 / p.kp(), down = 0.3 - 2.0 / p.kp();
-  for (const double target : {up, down}) {
-    const GearStep g = PlanGearStep(p, target, 1.0, centre, 0.3, 0.0, dt);
-    EXPECT_EQ(g.edge, 0);
-    EXPECT_EQ(g.engaged, 0.0);
-    EXPECT_EQ(g.torque, 0.0);
-    EXPECT_GT(g.abs_mean, 0.0);  // the motor's own current
-  }
-  const GearStep a = PlanGearStep(p, up, 1.0, ahead, 0.3, 0.0, dt);
-  EXPECT_EQ(a.edge, 1);
-  EXPECT_EQ(a.engaged, 1.0);
-  EXPECT_DOUBLE_EQ(a.torque, MotorTorque(p, ServoDuty(p, up, 0.3), 1.0, 0.0));
-  EXPECT_NEAR(a.torque, 2.0, 1e-9);
-  const GearStep b = PlanGearStep(p, down, 1.0, behind, 0.3, 0.0, dt);
-  EXPECT_EQ(b.edge, -1);
-  EXPECT_NEAR(b.torque, -2.0, 1e-9);
-  // pulling away from the edge: free, the motor leaves it
-  const GearStep away = PlanGearStep(p, down, 1.0, ahead, 0.3, 0.0, dt);
-  EXPECT_EQ(away.edge, 0);
-  EXPECT_EQ(away.torque, 0.0);
-  EXPECT_LT(away.free_end.angle, ahead.angle);
-  // backlash 0: always engaged, the plain servo at the joint's speed
+  EXPECT_EQ(GearEngagedEdge(p, centre, 0.3, 0.0, 2.0, dt), 0);
+  EXPECT_EQ(GearEngagedEdge(p, centre, 0.3, 0.0, -2.0, dt), 0);
+  EXPECT_EQ(GearEngagedEdge(p, ahead, 0.3, 0.0, 2.0, dt), 1);
+  EXPECT_EQ(GearEngagedEdge(p, ahead, 0.3, 0.0, -2.0, dt), 0);  // pulls away from the edge
+  EXPECT_EQ(GearEngagedEdge(p, behind, 0.3, 0.0, -2.0, dt), -1);
+  EXPECT_EQ(GearEngagedEdge(p, behind, 0.3, 0.0, 2.0, dt), 0);
+  // a motor that reaches the edge within the step: 2 N m on 0.0043 kg m^2 travels 0.93 mrad in
+  // 2 ms, more than the 0.5 mrad left to the edge
+  const MotorSide near{0.3095, 0.0};
+  EXPECT_EQ(GearEngagedEdge(p, near, 0.3, 0.0, 2.0, dt), 1);
+  EXPECT_EQ(GearEngagedEdge(p, MotorSide{0.3085, 0.0}, 0.3, 0.0, 2.0, dt), 0);
+  // backlash 0: always engaged
   p.backlash = 0.0;
-  const GearStep plain = PlanGearStep(p, down, 1.0, MotorSide{0.5, 3.0}, 0.3, -0.4, dt);
-  EXPECT_EQ(plain.engaged, 1.0);
-  EXPECT_EQ(plain.torque, MotorTorque(p, ServoDuty(p, down, 0.3), 1.0, -0.4));
+  EXPECT_EQ(GearEngagedEdge(p, centre, 0.5, 0.0, -2.0, dt), 1);
 }
 
-// A free motor with its rotor inertia J under the DC line: w(t) = w_inf + (w_0 - w_inf)
-// exp(-t / tm), w_inf = u w0, tm = J w0 / tau_s, while the current limit is not reached; above
-// it a constant torque s tau_s until the line meets the limit. FreeMotorAfter is exact, so that
-// one long interval is the same as many short ones.
-GTEST_TEST(ServoTest, AFreeMotorFollowsTheDcLineExactly) {
-  const ServoParams p = KneeLike();
-  const double u = 0.3, tm = p.armature * p.no_load_speed / p.tau_stall,
-               w_inf = u * p.no_load_speed;
-  const MotorSide m0{0.1, -0.5};
-  for (const double t : {0.001, 0.004, 0.02}) {
-    const FreeMotorMotion r = FreeMotorAfter(p, u, 1.0, m0, t);
-    const double e = std::exp(-t / tm);
-    EXPECT_NEAR(r.end.speed, w_inf + (m0.speed - w_inf) * e, 1e-12);
-    EXPECT_NEAR(r.end.angle, m0.angle + w_inf * t + (m0.speed - w_inf) * tm * (1.0 - e), 1e-12);
-    // the torque's integrals against a fine midpoint sum of tau(t) = (tau_s / w0) (w_inf - w(t))
-    double abs_int = 0.0, sq_int = 0.0;
-    const int n = 20000;
-    for (int k = 0; k < n; ++k) {
-      const double tk = (k + 0.5) * t / n;
-      const double tau = p.tau_stall / p.no_load_speed *
-                         (w_inf - (w_inf + (m0.speed - w_inf) * std::exp(-tk / tm)));
-      abs_int += std::abs(tau) * t / n;
-      sq_int += tau * tau * t / n;
-    }
-    EXPECT_NEAR(r.abs_int, abs_int, 1e-8 * (1.0 + abs_int));
-    EXPECT_NEAR(r.sq_int, sq_int, 1e-8 * (1.0 + sq_int));
+// A free motor with its rotor inertia J under the DC line: w(t) = u w0 (1 - exp(-t / tm)),
+// tm = J w0 / tau_s, while the current limit is not reached; it stops at the band's edge.
+GTEST_TEST(ServoTest, AFreeMotorAcceleratesItsRotorAndStopsAtTheEdge) {
+  ServoParams p = KneeLike();
+  p.backlash = 1.0;  // wide: the motor stays free for the whole check
+  const double u = 0.3, dt = 1e-5;
+  MotorSide m{0.0, 0.0};
+  const double tm = p.armature * p.no_load_speed / p.tau_stall;
+  double t = 0.0;
+  while (t < 3.0 * tm) {
+    StepFreeMotor(p, u, 1.0, dt, &m);
+    t += dt;
   }
-  // current-limited (stiffness 0.2, duty 1 from rest): a constant torque 0.2 tau_s until the line
-  // tau_s (1 - w / w0) falls to it at w_l = 0.8 w0, reached at t1 = J w_l / (0.2 tau_s)
-  const double limit = 0.2 * p.tau_stall, w_l = 0.8 * p.no_load_speed;
-  const double t1 = p.armature * w_l / limit;
-  const FreeMotorMotion c = FreeMotorAfter(p, 1.0, 0.2, MotorSide{}, 0.5 * t1);
-  EXPECT_NEAR(c.end.speed, limit / p.armature * 0.5 * t1, 1e-12);
-  EXPECT_NEAR(c.end.angle, 0.5 * limit / p.armature * 0.25 * t1 * t1, 1e-12);
-  EXPECT_NEAR(c.torque, limit, 1e-12);
-  const FreeMotorMotion after = FreeMotorAfter(p, 1.0, 0.2, MotorSide{}, t1 + tm);
-  EXPECT_NEAR(after.end.speed, p.no_load_speed + (w_l - p.no_load_speed) * std::exp(-1.0), 1e-9);
-  // one interval is many: 400 pieces of 10 us give the 4 ms one
-  MotorSide chained = m0;
-  for (int k = 0; k < 400; ++k) chained = FreeMotorAfter(p, 1.0, 0.2, chained, 1e-5).end;
-  const FreeMotorMotion once = FreeMotorAfter(p, 1.0, 0.2, m0, 0.004);
-  EXPECT_NEAR(chained.angle, once.end.angle, 1e-12);
-  EXPECT_NEAR(chained.speed, once.end.speed, 1e-9);
-  // no current (stiffness 0): no torque, the rotor coasts
-  const FreeMotorMotion coast = FreeMotorAfter(p, 1.0, 0.0, m0, 0.01);
-  EXPECT_EQ(coast.end.speed, m0.speed);
-  EXPECT_DOUBLE_EQ(coast.end.angle, m0.angle + 0.01 * m0.speed);
-  // the edge: a motor beyond the band is put at its edge and moves with the joint
-  ServoParams wide = p;
-  wide.backlash = 1.0;
+  EXPECT_NEAR(m.speed, u * p.no_load_speed * (1.0 - std::exp(-t / tm)), 1e-3);
+  // the edge: the motor is put at the band's edge and moves with the joint
   MotorSide e{0.6, 3.0};
-  FollowJoint(wide, 0, 0.0, 0.1, &e);
+  FollowJoint(p, 0, 0.0, 0.1, &e);
   EXPECT_DOUBLE_EQ(e.angle, 0.5);
   EXPECT_DOUBLE_EQ(e.speed, 0.1);
+  // an engaged motor follows the joint at its edge
   MotorSide g{0.5, 0.0};
-  FollowJoint(wide, 1, 0.2, -0.3, &g);
+  FollowJoint(p, 1, 0.2, -0.3, &g);
   EXPECT_DOUBLE_EQ(g.angle, 0.7);
   EXPECT_DOUBLE_EQ(g.speed, -0.3);
-}
-
-// The crossing of the band is resolved inside the step: a motor starting at the centre with the
-// joint at rest reaches b/2 at t_c (the analytic free-motor angle u w0 (t - tm (1 - e^(-t/tm)))
-// = b/2); the step containing t_c passes (dt - t_c') / dt of the engaged torque, t_c' the time
-// within the step, whatever the step. A step-start decision (main 9480e30's GearEngagedEdge)
-// engaged the whole step in which the crossing fell: up to one step early.
-GTEST_TEST(ServoTest, TheImpactTimeInsideTheStepDoesNotDependOnTheStep) {
-  ServoParams p = KneeLike();
-  p.backlash = 0.0349;                         // 2 deg
-  const double u = 1.0, target = u * p.e_sat;  // duty 1 with the joint at 0
-  const double w_inf = u * p.no_load_speed, tm = p.armature * p.no_load_speed / p.tau_stall;
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 200; ++i) {
-    const double c = 0.5 * (lo + hi);
-    (w_inf * (c - tm * (1.0 - std::exp(-c / tm))) < 0.5 * p.backlash ? lo : hi) = c;
-  }
-  const double t_c = lo;  // 6.0 ms
-  std::printf("crossing of a 2 deg band at duty 1: %.6f s\n", t_c);
-  for (const double dt : {0.004, 0.002, 0.001, 0.0005}) {
-    MotorSide m{0.0, 0.0};
-    double t = 0.0, impulse = 0.0;
-    int first_engaged = -1;
-    for (int k = 0; k < 20; ++k) {
-      const GearStep g = PlanGearStep(p, target, 1.0, m, 0.0, 0.0, dt);
-      if (g.engaged > 0.0 && first_engaged < 0) {
-        first_engaged = k;
-        // the engaged share is the step's part after t_c
-        EXPECT_NEAR(g.engaged, (t + dt - t_c) / dt, 1e-6) << "dt " << dt;
-        EXPECT_NEAR(g.torque, g.engaged * p.tau_stall * u, 1e-9);
-      }
-      impulse += g.torque * dt;
-      t += dt;
-      if (g.edge == 0) {
-        m = g.free_end;
-      }
-      FollowJoint(p, g.edge, 0.0, 0.0, &m);
-      if (g.edge == 0) EXPECT_LE(std::abs(m.angle), 0.5 * p.backlash);
-    }
-    ASSERT_GE(first_engaged, 0);
-    // the step holding t_c, and the impulse: tau_s u (t_end - t_c)
-    EXPECT_LE(first_engaged * dt, t_c);
-    EXPECT_GT((first_engaged + 1) * dt, t_c);
-    EXPECT_NEAR(impulse, p.tau_stall * u * (t - t_c), 1e-8);
-  }
-}
-
-// b -> 0 is the plain servo: the engaged share of the first step tends to 1 and its torque to the
-// plain servo's, continuously.
-GTEST_TEST(ServoTest, ATinyBandIsCrossedAtOnce) {
-  ServoParams p = KneeLike();
-  const double dt = 0.004, target = 0.05;
-  const double plain = MotorTorque(p, ServoDuty(p, target, 0.0), 1.0, 0.2);
-  double last_gap = std::numeric_limits<double>::infinity();
-  for (const double b : {1e-3, 1e-5, 1e-7, 1e-9}) {
-    p.backlash = b;
-    // the motor at the opposite edge, moving with the joint
-    const GearStep g = PlanGearStep(p, target, 1.0, MotorSide{-0.5 * b, 0.2}, 0.0, 0.2, dt);
-    EXPECT_EQ(g.edge, 1);
-    const double gap = std::abs(g.torque - plain);
-    EXPECT_LE(gap, last_gap);
-    last_gap = gap;
-  }
-  EXPECT_LT(last_gap, 1e-3 * std::abs(plain));
 }
 
 // Fastest motion of a DC motor from rest against an inertia J: with tau = tau_max (1 - w / w0),
@@ -449,9 +336,8 @@ GTEST_TEST(ServoTest, CoupledHipStaysCoupledDuringAStep) {
 // 0 with stiffness 1, the LKneePitch at stiffness `knee_stiffness` with its target `knee_target`.
 // Returns the knee angle after `duration` [rad].
 double KneeAfter(const RobotVariation& v, double knee_target, double knee_stiffness,
-                 double duration, std::vector<double>* trace = nullptr, double dt = 0.0) {
+                 double duration, std::vector<double>* trace = nullptr) {
   SimOptions o;
-  if (dt > 0.0) o.model.timestep = dt;
   o.model.fixed_base = true;
   o.model.gravity = false;
   o.cycle_s = o.model.timestep;
@@ -529,52 +415,6 @@ GTEST_TEST(ServoTest, TheJointWaitsWhileTheMotorCrossesTheDeadBand) {
   EXPECT_LE(t_moved, t_cross + 2 * 0.002);
   // and then goes to the target
   EXPECT_NEAR(q.back(), target, 0.01);
-}
-
-// The time at which a trace sampled every dt (the first sample at dt) first reaches `level`,
-// linearly interpolated [s]; -1 if never.
-double TimeToReach(const std::vector<double>& q, double dt, double level) {
-  for (std::size_t k = 0; k < q.size(); ++k) {
-    if (q[k] >= level) {
-      const double before = k == 0 ? 0.0 : q[k - 1];
-      return dt * (static_cast<double>(k) + (level - before) / (q[k] - before));
-    }
-  }
-  return -1.0;
-}
-
-// The play delays a saturated step by the free motor's crossing time, at any physics step.
-// A knee step (duty saturated, no gravity) from rest: the motor crosses b/2 alone in t_c (the
-// joint, held by its friction, does not move), the impact is inelastic (the motor takes the
-// joint's speed 0), and from t_c on joint and motor move as the plain servo's step from rest. So
-// q_play(t) = q_plain(t - t_c): the play's joint reaches any angle t_c later. With a 1.6 deg band
-// t_c = 5.3 ms, on no step's grid. The semi-implicit Euler step of the split crossing step puts the
-// joint ahead by up to a h^2 / 8 (a the joint's acceleration), a time of the order of 0.15 h here:
-// the tolerance is 0.2 h. (Main 9480e30's whole-step engagement is within it too, +0.52 ms at
-// 4 ms against -0.54 ms here: on this test the step's own error hides the rounding of the
-// engagement to a step; TheImpactTimeInsideTheStepDoesNotDependOnTheStep tests the crossing.)
-GTEST_TEST(ServoTest, ThePlayDelaysAStepByTheCrossingTimeAtAnyPhysicsStep) {
-  RobotVariation v;
-  const double b = 0.0279;  // 1.6 deg: t_c = 5.3 ms, on no step's grid
-  v.backlash_rad[Index(Joint::kLKneePitch)] = b;
-  const ServoParams p = ComputeServoParams(body::NaoData(), ModelOptions{}, ServoOptions{},
-                                           v)[Index(Joint::kLKneePitch)];
-  const double w_inf = p.no_load_speed, tm = p.armature * p.no_load_speed / p.tau_stall;
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 200; ++i) {
-    const double c = 0.5 * (lo + hi);
-    (w_inf * (c - tm * (1.0 - std::exp(-c / tm))) < 0.5 * b ? lo : hi) = c;
-  }
-  const double t_c = lo;
-  for (const double dt : {0.004, 0.002, 0.0005}) {
-    std::vector<double> plain, play;
-    KneeAfter(RobotVariation{}, 1.0, 1.0, 0.1, &plain, dt);
-    KneeAfter(v, 1.0, 1.0, 0.1, &play, dt);
-    const double delay = TimeToReach(play, dt, 0.2) - TimeToReach(plain, dt, 0.2);
-    std::printf("dt %.4f s: play delays the step by %.5f s, crossing time %.5f s\n", dt, delay,
-                t_c);
-    EXPECT_NEAR(delay, t_c, 0.2 * dt) << "dt " << dt;
-  }
 }
 
 // Backlash 0 is the plain servo: a tiny play gives the same motion as none (continuity), and 0
