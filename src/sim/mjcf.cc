@@ -139,7 +139,6 @@ class Writer {
     Line("</worldbody>");
     if (o_.predefined_contact_pairs) ContactPairs();
     Equality();
-    GearTendons();
     Actuators();
     Sensors();
     --depth_;
@@ -183,9 +182,8 @@ class Writer {
       Line("<body name=\"" + std::string(l.name) + "\" pos=\"" + Vec(moved_by->p_PJ) + "\">");
       ++depth_;
       const bool is_right_hyp = std::strcmp(moved_by->name, "RHipYawPitch") == 0;
-      // the one HipYawPitch motor's rotor is reflected onto the joint it drives directly (left);
-      // a joint with a rotor DOF (gear play) leaves the armature to the rotor
-      const double armature = is_right_hyp || HasRotor(*moved_by) ? 0.0 : JointArmature(*moved_by);
+      // the one HipYawPitch motor's rotor is reflected onto the joint it drives directly (left)
+      const double armature = is_right_hyp ? 0.0 : JointArmature(*moved_by);
       Line("<joint name=\"" + std::string(moved_by->name) + "\" type=\"hinge\" axis=\"" +
            Vec(moved_by->axis) + "\" range=\"" + Num(moved_by->q_min) + " " + Num(moved_by->q_max) +
            "\" armature=\"" + Num(armature) + "\"/>");
@@ -196,55 +194,11 @@ class Writer {
     Geoms(link);
     for (int j = 0; j < kNumJoints; ++j) {
       const JointData& jd = d_.joints[j];
-      if (jd.parent == link && jd.child != Link::kNone) {
-        LinkBody(jd.child, &jd);
-        if (HasRotor(jd)) RotorBody(jd);
-      }
+      if (jd.parent == link && jd.child != Link::kNone) LinkBody(jd.child, &jd);
     }
     --depth_;
     Line("</body>");
     body_ = parent;
-  }
-
-  /// Whether the joint gets a rotor DOF: gear play and a motor of its own (not RHipYawPitch).
-  bool HasRotor(const JointData& jd) const {
-    if (jd.child == Link::kNone || std::strcmp(jd.name, "RHipYawPitch") == 0) return false;
-    return o_.gear_play_rad[static_cast<int>(&jd - d_.joints.data())] > 0.0;
-  }
-
-  /// The motor side of a gear with play: a hinge on the joint's parent (the body being written)
-  /// about the joint's axis; its inertia is the armature (the body's own is negligible; MuJoCo
-  /// needs a moving body's mass and inertia above mjMINVAL).
-  void RotorBody(const JointData& jd) {
-    const int parent = body_;
-    bodies_.push_back({parent, static_cast<int>(bodies_.size())});
-    const std::string name = std::string(jd.name) + "_rotor";
-    Line("<body name=\"" + name + "\" pos=\"" + Vec(jd.p_PJ) + "\">");
-    Line("  <joint name=\"" + name + "\" type=\"hinge\" axis=\"" + Vec(jd.axis) + "\" armature=\"" +
-         Num(JointArmature(jd)) + "\"/>");
-    Line("  <inertial pos=\"0 0 0\" mass=\"1e-9\" diaginertia=\"1e-15 1e-15 1e-15\"/>");
-    Line("</body>");
-  }
-
-  /// The gears with play: q_joint - q_rotor within +-b/2 (ModelOptions::gear_play_rad).
-  void GearTendons() {
-    bool any = false;
-    for (const JointData& jd : d_.joints) any = any || HasRotor(jd);
-    if (!any) return;
-    const double tc = std::max(o_.gear_timeconst, 2.0 * o_.timestep);
-    Line("<tendon>");
-    for (int j = 0; j < kNumJoints; ++j) {
-      const JointData& jd = d_.joints[j];
-      if (!HasRotor(jd)) continue;
-      const double half = 0.5 * o_.gear_play_rad[j];
-      Line("  <fixed name=\"" + std::string(jd.name) + "_gear\" limited=\"true\" range=\"" +
-           Num(-half) + " " + Num(half) + "\" solreflimit=\"" + Num(tc) + " 1\" solimplimit=\"" +
-           Num(o_.gear_impedance) + " " + Num(o_.gear_impedance) + " 0.001\">");
-      Line("    <joint joint=\"" + std::string(jd.name) + "\" coef=\"1\"/>");
-      Line("    <joint joint=\"" + std::string(jd.name) + "_rotor\" coef=\"-1\"/>");
-      Line("  </fixed>");
-    }
-    Line("</tendon>");
   }
 
   void CapsuleLine(const char* name, const Vec3& from, const Vec3& to, double radius, Link l) {
@@ -395,9 +349,7 @@ class Writer {
       const JointData& jd = d_.joints[j];
       if (jd.child == Link::kNone) continue;  // the hands have no body
       const double limit = JointTorqueLimit(jd, o_);
-      // with gear play the motor drives its rotor, which passes the torque on at a band's edge
-      const std::string target = std::string(jd.name) + (HasRotor(jd) ? "_rotor" : "");
-      Line("  <motor name=\"" + std::string(jd.name) + "\" joint=\"" + target + "\" ctrlrange=\"" +
+      Line("  <motor name=\"" + std::string(jd.name) + "\" joint=\"" + jd.name + "\" ctrlrange=\"" +
            Num(-limit) + " " + Num(limit) + "\"/>");
     }
     Line("</actuator>");

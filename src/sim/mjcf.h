@@ -17,11 +17,9 @@
 // the one motor, and the measured LHipYawPitch is the motor's angle, as on the robot.
 #pragma once
 
-#include <array>
 #include <string>
 
 #include "core/body/nao_data.h"
-#include "lipmwalk/joints.h"
 
 namespace lipmwalk::sim {
 
@@ -80,23 +78,6 @@ struct ModelOptions {
   int nconmax = 128;
   /// Constraint rows (default 500): 33 standing, at most 46 while collapsing (measured).
   int njmax = 768;
-  /// Gear play modelled in MuJoCo's solver [rad] per joint (index: Joint), 0 = none. A joint with
-  /// play b > 0 and a motor gets a rotor: a hinge "<joint>_rotor" on the joint's parent body about
-  /// the same axis (a body of negligible mass, 1e-9 kg, whose inertia is the joint's armature, the
-  /// reflected rotor inertia), the joint's <motor> acting on the rotor, and a fixed tendon
-  /// "<joint>_gear" = q_joint - q_rotor limited to +-b/2: inside the band no torque passes, at an
-  /// edge the limit constraint carries the gear's torque, decided by the solver within the step.
-  /// All zero (the default): no rotor, the MJCF of a robot without play.
-  std::array<double, kNumJoints> gear_play_rad{};
-  /// The gear's contact at an edge of the band (the tendon's solreflimit time constant [s],
-  /// damping ratio 1; solimplimit dmin = dmax). 8 ms: two steps of the 4 ms default, MuJoCo's
-  /// lower bound there, the same at every step so that finer steps simulate the same gear. With
-  /// the knee's armature 4.3e-3 kg m^2 that is a contact stiffness of about J / (d tc)^2 = 68 N
-  /// m/rad against the rotor and, in the solver's steady state, J d / ((1 - d) d^2 tc^2) = 6.7e3 N
-  /// m/rad at d = 0.99 (a 0.9 mrad deflection at the knee's 5.95 N m stall torque; a spur gear
-  /// train's torsional stiffness at the joint is of the order 1e2-1e4 N m/rad, *estimated*).
-  double gear_timeconst = 0.008;
-  double gear_impedance = 0.99;
   int offscreen_width = 640;   ///< offscreen render buffer [px]
   int offscreen_height = 480;  ///< [px]
 };

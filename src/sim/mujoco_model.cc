@@ -6,7 +6,6 @@
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
-#include <string>
 
 namespace lipmwalk::sim {
 namespace {
@@ -68,17 +67,11 @@ ModelIndex BuildModelIndex(const mjModel* m) {
     const Joint joint = static_cast<Joint>(j);
     const char* name = JointName(joint);
     ix.joint_id[j] = ix.qpos_adr[j] = ix.dof_adr[j] = ix.actuator_id[j] = -1;
-    ix.rotor_qpos_adr[j] = ix.rotor_dof_adr[j] = -1;
     if (joint == Joint::kLHand || joint == Joint::kRHand) continue;
     ix.joint_id[j] = RequireId(m, mjOBJ_JOINT, name);
     ix.qpos_adr[j] = m->jnt_qposadr[ix.joint_id[j]];
     ix.dof_adr[j] = m->jnt_dofadr[ix.joint_id[j]];
     if (joint != Joint::kRHipYawPitch) ix.actuator_id[j] = RequireId(m, mjOBJ_ACTUATOR, name);
-    const int rotor = mj_name2id(m, mjOBJ_JOINT, (std::string(name) + "_rotor").c_str());
-    if (rotor >= 0) {
-      ix.rotor_qpos_adr[j] = m->jnt_qposadr[rotor];
-      ix.rotor_dof_adr[j] = m->jnt_dofadr[rotor];
-    }
   }
   ix.torso_body = RequireId(m, mjOBJ_BODY, "Torso");
   ix.foot_body = {RequireId(m, mjOBJ_BODY, "LFoot"), RequireId(m, mjOBJ_BODY, "RFoot")};

@@ -42,10 +42,6 @@ struct ModelIndex {
   std::array<int, kNumJoints> qpos_adr{};
   std::array<int, kNumJoints> dof_adr{};
   std::array<int, kNumJoints> actuator_id{};
-  /// The rotor DOF of a joint with gear play in the solver ("<joint>_rotor", ModelOptions::
-  /// gear_play_rad); -1 where the joint has none.
-  std::array<int, kNumJoints> rotor_qpos_adr{};
-  std::array<int, kNumJoints> rotor_dof_adr{};
   int torso_body = -1;
   std::array<int, 2> foot_body{};  ///< [left, right]
   std::array<int, 2> sole_geom{};  ///< [left, right]

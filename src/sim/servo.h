@@ -70,10 +70,6 @@ struct ServoOptions {
   /// constant, k_t = V / w0_motor, hence the current in A; the copper loss at a given torque does
   /// not depend on it (thermal.h).
   double motor_voltage = 12.0;
-  /// Gear play as a rotor DOF held by a limited tendon in MuJoCo's solver (ModelOptions::
-  /// gear_play_rad; the motor drives the rotor, w_motor is the rotor's speed) instead of the
-  /// explicit per-step engage/free decision (GearEngagedEdge). Only joints with play are affected.
-  bool gear_play_in_solver = true;
 };
 
 /// The servo of one joint, the robot's variation included.

@@ -30,14 +30,6 @@ int StepsPerCycle(const SimOptions& o) {
 ModelOptions VariedModelOptions(const SimOptions& o) {
   ModelOptions m = o.model;
   if (!std::isnan(o.variation.floor_friction)) m.friction = o.variation.floor_friction;
-  if (o.servo.gear_play_in_solver) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      // the legs' gears (the arms and head keep the explicit model: their play costs little)
-      const double b = o.variation.backlash_rad[j];
-      const bool leg = GroupOf(static_cast<Joint>(j)) == JointGroup::kLeg;
-      m.gear_play_rad[j] = leg && b > 0.0 ? b : 0.0;
-    }
-  }
   return m;
 }
 
@@ -88,15 +80,8 @@ Simulator::Simulator(const SimOptions& options)
     // of a walking run's instructions) for a damping 50 times smaller than the motor's back-EMF
     // slope, which the servo applies explicitly anyway (doc/simulator.md, "Cost")
     m_->dof_damping[dof] = 0.0;
-    const int rotor = ix_.rotor_dof_adr[j];
-    if (rotor >= 0) {
-      // gear play in the solver: the rotor carries the armature, the joint none
-      m_->dof_armature[dof] = 0.0;
-      m_->dof_armature[rotor] = p.armature;
-    } else {
-      m_->dof_armature[dof] = p.armature;
-      if (p.backlash > 0.0) has_backlash_ = true;
-    }
+    m_->dof_armature[dof] = p.armature;
+    if (p.backlash > 0.0) has_backlash_ = true;
     const int a = ix_.actuator_id[j];
     if (a >= 0) {
       m_->actuator_ctrlrange[2 * a] = -p.tau_stall;
@@ -111,8 +96,6 @@ void Simulator::Reset(const JointArray& q, const LolaJointArray& stiffness) {
   mj_resetData(m_.get(), d_.get());
   for (int j = 0; j < kNumJoints; ++j) {
     if (ix_.qpos_adr[j] >= 0) d_->qpos[ix_.qpos_adr[j]] = q[j];
-    // a rotor starts in the middle of its band
-    if (ix_.rotor_qpos_adr[j] >= 0) d_->qpos[ix_.rotor_qpos_adr[j]] = q[j];
   }
   if (ix_.root_qpos_adr >= 0) {
     // torso upright above the origin; lower it until the lower sole touches the floor
@@ -210,7 +193,7 @@ bool Simulator::DecideGears() {
   bool changed = false;
   for (int j = 0; j < kNumLolaJoints; ++j) {
     const ServoParams& p = servo_[j];
-    if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0 || ix_.rotor_dof_adr[j] >= 0) continue;
+    if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
     const double q = d_->qpos[ix_.qpos_adr[j]], qd = d_->qvel[ix_.dof_adr[j]];
     const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
     const double tau =
@@ -246,10 +229,6 @@ void Simulator::ApplyServoTorques() {
     if (p.backlash <= 0.0) {
       tau = MotorTorque(p, duty, s, qd);
       d_->ctrl[a] = tau;
-    } else if (ix_.rotor_dof_adr[j] >= 0) {
-      // gear play in the solver: the motor drives its rotor; the tendon limit passes it on
-      tau = MotorTorque(p, duty, s, d_->qvel[ix_.rotor_dof_adr[j]]);
-      d_->ctrl[a] = tau;
     } else if (gear_edge_[j] != 0) {
       tau = MotorTorque(p, duty, s, motor_[j].speed);
       d_->ctrl[a] = tau;
@@ -268,7 +247,7 @@ void Simulator::FinishServoStep() {
   if (!has_backlash_) return;
   for (int j = 0; j < kNumLolaJoints; ++j) {
     const ServoParams& p = servo_[j];
-    if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0 || ix_.rotor_dof_adr[j] >= 0) continue;
+    if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
     FollowJoint(p, gear_edge_[j], d_->qpos[ix_.qpos_adr[j]], d_->qvel[ix_.dof_adr[j]], &motor_[j]);
   }
 }
