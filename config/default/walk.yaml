@@ -111,6 +111,10 @@ reaction:                        # beyond the paper: the fast loop against pushe
   max_hip_roll: 0.15             # [rad] largest hip roll offset of the hip strategy
   gate_threshold: 0.04           # [m] the push gate: while the measured CoM deviation (measured minus expected minus bias) exceeds this on either axis, and for gate_hold after, the slow loop's estimates and the innovation bias hold (a push is not an offset; 0 = off; doc/balance.md "The push gate")
   gate_hold: 1.0                 # [s] how long they hold after the deviation is back
+  gate_threshold_x: 0.025        # [m] the push gate's threshold forward/backward (gate_threshold: sideways); 25 mm catches a forward push the 40 mm misses (doc/balance.md)
+  damping_pitch_gain: 0.0        # [rad s/rad] the push damping: while the push gate holds, the support ankle pitch gets this times the torso pitch rate (0 = off; doc/balance.md "The push damping")
+  damping_roll_gain: 0.0         # [rad s/rad] the same for the support ankle roll and the torso roll rate
+  damping_max: 0.15              # [rad] largest ankle offset of the push damping
 
 stiffness:                       # the Nao's joint stiffness scale, 0..1
   legs: 0.9

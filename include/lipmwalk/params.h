@@ -245,6 +245,21 @@ struct ReactionParams {
   /// sideways-backward walks (doc/balance.md "The push gate"); 20-30 mm made one of them fall.
   double gate_threshold = 0.04;
   double gate_hold = 1.0;  ///< how long they hold after the deviation is back [s]
+  /// The push gate's threshold forward/backward [m] (gate_threshold: sideways). 25 mm: a forward
+  /// push of 2 N s on the spot keeps the x deviation at 35-48 mm for 0.4 s, below the 40 mm that
+  /// the sideways walk of the worn robot needs, and the offset integrator then commands the
+  /// rebound into a backward fall; of the plain walks checked only the worn robot's
+  /// backward-left reaches 25 mm (doc/balance.md "The push gate forward and backward").
+  double gate_threshold_x = 0.025;
+  /// The push damping (push_reaction.h PushDampingOffset): while the push gate holds (a push
+  /// detected, and gate_hold after it), the support ankle's pitch gets this times the torso's
+  /// pitch rate [rad s/rad] (0 = off) and its roll damping_roll_gain times the roll rate, at most
+  /// damping_max per joint. Only after a push: in a plain walk the gate does not start, so the
+  /// walk, its speeds and its odometry are the feedback-free ones (doc/balance.md "The push
+  /// damping").
+  double damping_pitch_gain = 0.0;
+  double damping_roll_gain = 0.0;  ///< [rad s/rad], see damping_pitch_gain
+  double damping_max = 0.15;       ///< largest ankle offset of the push damping [rad]
 };
 
 struct StiffnessParams {
@@ -414,6 +429,10 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("reaction.max_hip_roll", re.max_hip_roll, ParamRange{0.0, 0.4}, "rad");
   visit("reaction.gate_threshold", re.gate_threshold, ParamRange{0.0, 0.2}, "m");
   visit("reaction.gate_hold", re.gate_hold, ParamRange{0.0, 5.0}, "s");
+  visit("reaction.gate_threshold_x", re.gate_threshold_x, ParamRange{0.0, 0.2}, "m");
+  visit("reaction.damping_pitch_gain", re.damping_pitch_gain, ParamRange{-1.0, 1.0}, "rad s/rad");
+  visit("reaction.damping_roll_gain", re.damping_roll_gain, ParamRange{-1.0, 1.0}, "rad s/rad");
+  visit("reaction.damping_max", re.damping_max, ParamRange{0.0, 0.5}, "rad");
 
   auto& sf = p.stiffness;
   visit("stiffness.legs", sf.legs, ParamRange{0.0, 1.0}, "-");

@@ -84,8 +84,14 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
   const Params strong =
       LoadParams({DefaultFile(), ConfigDir() + "/ablations/strong_observer.yaml"});
   EXPECT_LT(strong.observer.measurement_std_y, Params{}.observer.measurement_std_y);
+  const std::string a = ConfigDir() + "/ablations/";
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "push_gate_off.yaml"}).reaction.gate_threshold, 0.0);
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "push_gate_x_off.yaml"}).reaction.gate_threshold_x,
+            Params{}.reaction.gate_threshold);
+  EXPECT_GT(LoadParams({DefaultFile(), a + "push_damping.yaml"}).reaction.damping_pitch_gain, 0.0);
   for (const char* name :
-       {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch"}) {
+       {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
+        "push_gate_off", "push_gate_x_off", "push_damping"}) {
     EXPECT_NO_THROW(LoadParams({DefaultFile(), ConfigDir() + "/ablations/" + name + ".yaml"}))
         << name;
   }

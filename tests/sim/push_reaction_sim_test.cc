@@ -110,5 +110,38 @@ GTEST_TEST(PushReactionSimTest, PushGateHoldsAPushTheSlowLoopsOffsetOtherwiseLos
   EXPECT_FALSE(on.fell) << "with the push gate " << kGateImpulseNs << " N s should be held";
 }
 
+// The push gate forward and backward (reaction.gate_threshold_x 25 mm by default, the sideways
+// 40 mm before): a forward push on the spot keeps the x deviation at 35-48 mm for 0.4 s, the
+// 40 mm gate starts late or not at all, the offset integrator takes the push and commands the
+// rebound into a backward fall. Nominal robot, seed 1, on the spot, +x at phase 0.2 of a right
+// support phase, closed loop, the default 4 ms physics step (doc/balance.md "The push gate
+// forward and backward"): bisected, held 1.81 N s with the x threshold at 40 mm (1.875 fell),
+// 1.94 with it at 25 mm (2.0 fell); the open loop holds 2.25, the closed loop without the offset
+// integrator 2.25. Checked directly: 1.85, 1.90 and 1.95 N s fall at 40 mm and are held at 25 mm.
+constexpr double kGateXImpulseNs = 1.90;
+
+RunResult RunForwardPush(const std::string& params_yaml, const TempDir& dir) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
+                         "closed_loop: true\n"
+                      << params_yaml
+                      << "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
+                         "pushes:\n  - {t: 6, impulse_Ns: ["
+                      << kGateXImpulseNs
+                      << ", 0, 0], duration_s: 0.1, at_support: right, at_phase: 0.2}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  return RunScenario(LoadScenario(file.string()), o);
+}
+
+GTEST_TEST(PushReactionSimTest, PushGateForwardHoldsAForwardPushThe40mmGateLoses) {
+  const TempDir dir_old("gate_x_40"), dir_default("gate_x_default");
+  const RunResult old = RunForwardPush("params: {reaction: {gate_threshold_x: 0.04}}\n", dir_old);
+  const RunResult now = RunForwardPush("", dir_default);  // the shipped defaults
+  EXPECT_TRUE(old.fell) << "with the 40 mm gate forward " << kGateXImpulseNs << " N s should fall";
+  EXPECT_FALSE(now.fell) << "with the default gate " << kGateXImpulseNs << " N s should be held";
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim

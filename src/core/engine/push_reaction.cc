@@ -170,12 +170,23 @@ bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& e, doub
     state->hold_s = 0.0;
     return false;
   }
-  if (e.allFinite() && e.cwiseAbs().maxCoeff() > params.gate_threshold) {
+  // forward/backward its own threshold (0: the sideways one)
+  const double threshold_x =
+      params.gate_threshold_x > 0.0 ? params.gate_threshold_x : params.gate_threshold;
+  if (e.allFinite() && (std::abs(e.x()) > threshold_x || std::abs(e.y()) > params.gate_threshold)) {
     state->hold_s = std::max(params.gate_hold, dt);
   } else {
     state->hold_s = std::max(0.0, state->hold_s - std::max(0.0, dt));
   }
   return state->hold_s > kHoldRounding;
+}
+
+Eigen::Vector2d PushDampingOffset(const ReactionParams& params, bool holding, bool imu_valid,
+                                  const Eigen::Vector2d& gyro_xy) noexcept {
+  if (!holding || !imu_valid || !gyro_xy.allFinite()) return Eigen::Vector2d::Zero();
+  const double m = params.damping_max;
+  return {std::clamp(params.damping_pitch_gain * gyro_xy.y(), -m, m),
+          std::clamp(params.damping_roll_gain * gyro_xy.x(), -m, m)};
 }
 
 }  // namespace lipmwalk::engine

@@ -70,6 +70,18 @@ struct PushGateState {
 bool UpdatePushGate(const ReactionParams& params, const Eigen::Vector2d& e, double dt,
                     PushGateState* state) noexcept;
 
+/// The push damping (issue 12: the closed loop acts on a push): the support ankle's offsets
+/// (pitch, roll) [rad] this cycle, damping_pitch_gain times the torso's pitch rate and
+/// damping_roll_gain times its roll rate, each within ±damping_max, while `holding` (the push
+/// gate holds: a push was detected, UpdatePushGate) and the IMU is valid; zeros otherwise. Why
+/// only then: rate feedback into the ankles damps the rocking that follows a push (the robot
+/// rocks for seconds and falls on a rebound), but in every walk it costs odometry and turning
+/// (observer.gyro_ankle_pitch_gain, doc/parameters.md); the gate does not start in a plain walk.
+/// Non-finite rates give zeros. Allocation-free, noexcept.
+/// @param gyro_xy the torso's roll and pitch rates [rad/s]
+Eigen::Vector2d PushDampingOffset(const ReactionParams& params, bool holding, bool imu_valid,
+                                  const Eigen::Vector2d& gyro_xy) noexcept;
+
 /// The capture point's deviation ξ = e + ė / k per axis [m] (k > 0 per axis [1/s]).
 Eigen::Vector2d CapturePointDeviation(const Eigen::Vector2d& e, const Eigen::Vector2d& e_rate,
                                       const Eigen::Vector2d& k);

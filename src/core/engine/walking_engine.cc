@@ -802,6 +802,17 @@ struct WalkingEngine::Impl {
       q[Index(ar)] += params.observer.gyro_ankle_roll_gain * sensors.gyroscope[0];
       body::ClampToLimits(model, &q);
     }
+    // beyond the paper: the push damping while the push gate holds (push_reaction.h)
+    if (params.observer.enabled && queue.count > 0 && push_hold &&
+        (params.reaction.damping_pitch_gain != 0.0 || params.reaction.damping_roll_gain != 0.0)) {
+      const bool left = queue.slot[0].pendulum.support != SupportLeg::kRight;
+      const Eigen::Vector2d d =
+          engine::PushDampingOffset(params.reaction, push_hold, sensors.imu_valid,
+                                    {sensors.gyroscope[0], sensors.gyroscope[1]});
+      q[Index(left ? Joint::kLAnklePitch : Joint::kRAnklePitch)] += d.x();
+      q[Index(left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll)] += d.y();
+      body::ClampToLimits(model, &q);
+    }
     // beyond the paper: the fast loop's hip strategy (push_reaction.h)
     if (params.observer.enabled && queue.count > 0 && params.reaction.hip_roll_gain != 0.0) {
       const double hip = engine::HipRollOffset(

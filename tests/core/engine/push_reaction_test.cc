@@ -263,7 +263,8 @@ GTEST_TEST(PushReactionTest, HipStrategyActsOnlyTowardsTheSupportSideAndFades) {
 GTEST_TEST(PushReactionTest, PushGateHoldsWhileTheDeviationLeavesAndForGateHoldAfter) {
   ReactionParams p;
   p.gate_threshold = 0.03;
-  p.gate_hold = 0.06;  // 5 cycles of 12 ms
+  p.gate_threshold_x = 0.03;  // both axes alike here (the next test: x on its own)
+  p.gate_hold = 0.06;         // 5 cycles of 12 ms
   const double dt = 0.012;
   PushGateState s;
   EXPECT_FALSE(UpdatePushGate(p, {0.029, -0.029}, dt, &s));  // inside on both axes
@@ -281,6 +282,44 @@ GTEST_TEST(PushReactionTest, PushGateHoldsWhileTheDeviationLeavesAndForGateHoldA
   p.gate_threshold = 0.0;
   EXPECT_FALSE(UpdatePushGate(p, {0.0, 0.05}, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
+}
+
+GTEST_TEST(PushReactionTest, PushGateHasItsOwnThresholdForwardAndBackward) {
+  // gate_threshold_x (25 mm by default) forward/backward, gate_threshold (40 mm) sideways: a
+  // deviation of 30 mm holds along x but not along y; 0 falls back to the sideways threshold
+  ReactionParams p;
+  EXPECT_EQ(p.gate_threshold, 0.04);
+  EXPECT_EQ(p.gate_threshold_x, 0.025);
+  const double dt = 0.012;
+  PushGateState sx, sy, sb;
+  EXPECT_FALSE(UpdatePushGate(p, {0.024, 0.039}, dt, &sx));  // inside both
+  EXPECT_TRUE(UpdatePushGate(p, {-0.026, 0.0}, dt, &sx));    // backward beyond 25 mm
+  EXPECT_FALSE(UpdatePushGate(p, {0.0, -0.030}, dt, &sy));   // sideways 30 mm: inside 40 mm
+  EXPECT_TRUE(UpdatePushGate(p, {0.0, 0.041}, dt, &sy));
+  p.gate_threshold_x = 0.0;
+  EXPECT_FALSE(UpdatePushGate(p, {0.030, 0.0}, dt, &sb));  // x on the sideways 40 mm
+  EXPECT_TRUE(UpdatePushGate(p, {0.041, 0.0}, dt, &sb));
+}
+
+GTEST_TEST(PushReactionTest, PushDampingActsOnlyWhileTheGateHoldsAndSaturates) {
+  ReactionParams p;
+  const Eigen::Vector2d gyro(0.5, -1.2);  // roll rate, pitch rate [rad/s]
+  // off by default: zeros even while holding
+  EXPECT_EQ(PushDampingOffset(p, true, true, gyro), Eigen::Vector2d::Zero());
+  p.damping_pitch_gain = 0.1;
+  p.damping_roll_gain = -0.04;
+  const Eigen::Vector2d d = PushDampingOffset(p, true, true, gyro);
+  EXPECT_NEAR(d.x(), 0.1 * -1.2, kExact);   // ankle pitch from the pitch rate
+  EXPECT_NEAR(d.y(), -0.04 * 0.5, kExact);  // ankle roll from the roll rate
+  // no push (the gate does not hold), no IMU, a NaN rate: nothing
+  EXPECT_EQ(PushDampingOffset(p, false, true, gyro), Eigen::Vector2d::Zero());
+  EXPECT_EQ(PushDampingOffset(p, true, false, gyro), Eigen::Vector2d::Zero());
+  EXPECT_EQ(PushDampingOffset(p, true, true, {std::nan(""), 0.0}), Eigen::Vector2d::Zero());
+  // saturated at damping_max per joint
+  p.damping_max = 0.05;
+  const Eigen::Vector2d s = PushDampingOffset(p, true, true, {-10.0, 4.0});
+  EXPECT_EQ(s.x(), 0.05);
+  EXPECT_EQ(s.y(), 0.05);
 }
 
 GTEST_TEST(PushReactionTest, PushGateKeepsAPushOutOfTheSlowLoopsOffset) {
