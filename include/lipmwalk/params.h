@@ -246,7 +246,7 @@ struct ReactionParams {
   double gate_threshold = 0.04;
   double gate_hold = 1.0;  ///< how long they hold after the deviation is back [s]
   /// The push gate's threshold forward/backward [m] (gate_threshold: sideways). 25 mm: a forward
-  /// push of 2 N s on the spot keeps the x deviation at 35-48 mm for 0.4 s, below the 40 mm that
+  /// push of 2 N s on the spot keeps the x deviation at 35-48 mm for 0.3 s, below the 40 mm that
   /// the sideways walk of the worn robot needs, and the offset integrator then commands the
   /// rebound into a backward fall; of the plain walks checked only the worn robot's
   /// backward-left reaches 25 mm (doc/balance.md "The push gate forward and backward").

@@ -111,13 +111,14 @@ GTEST_TEST(PushReactionSimTest, PushGateHoldsAPushTheSlowLoopsOffsetOtherwiseLos
 }
 
 // The push gate forward and backward (reaction.gate_threshold_x 25 mm by default, the sideways
-// 40 mm before): a forward push on the spot keeps the x deviation at 35-48 mm for 0.4 s, the
+// 40 mm before): a forward push on the spot keeps the x deviation at 35-48 mm for 0.3 s, the
 // 40 mm gate starts late or not at all, the offset integrator takes the push and commands the
 // rebound into a backward fall. Nominal robot, seed 1, on the spot, +x at phase 0.2 of a right
 // support phase, closed loop, the default 4 ms physics step (doc/balance.md "The push gate
-// forward and backward"): bisected, held 1.81 N s with the x threshold at 40 mm (1.875 fell),
-// 1.94 with it at 25 mm (2.0 fell); the open loop holds 2.25, the closed loop without the offset
-// integrator 2.25. Checked directly: 1.85, 1.90 and 1.95 N s fall at 40 mm and are held at 25 mm.
+// forward and backward"): bisected in 9 s runs with the push at 5 s, held 1.81 N s with the x
+// threshold at 40 mm (1.875 fell), 1.94 with it at 25 mm (2.0 fell); the open loop holds 2.25,
+// the closed loop without the offset integrator 2.25. Checked directly in this test's scenario
+// (push at 6 s): 1.85, 1.90 and 1.95 N s fall at 40 mm and are held at 25 mm.
 constexpr double kGateXImpulseNs = 1.90;
 
 RunResult RunForwardPush(const std::string& params_yaml, const TempDir& dir) {
