@@ -952,9 +952,10 @@ struct WalkingEngine::Impl {
   // (LimitJointRates), the first second's blend from the measured posture (BlendIntoOutput).
   // Writes commanded_roll, commanded_pitch, out->joint_target, out->stiffness and what the four
   // write.
-  void Act(const engine::CheckedSensors& sensors, const Command& c, MotionOutput* out) {
+  void Act(const engine::CheckedSensors& sensors, bool push_hold, const Command& c,
+           MotionOutput* out) {
     JointArray q = PlaceCom(c, &out->debug);
-    AddJointFeedback(sensors, &q);
+    AddJointFeedback(sensors, push_hold, &q);
     LimitJointRates(&q, &out->debug);
     commanded_roll = c.target.torso_roll;
     commanded_pitch = c.target.torso_pitch;
@@ -990,9 +991,9 @@ struct WalkingEngine::Impl {
 
   // Beyond the paper, the closed loop's feedback into the joints (observer.enabled = false is the
   // model alone, without any sensor feedback): the torso's rate into the support ankle
-  // (observer.gyro_ankle_*_gain) and the fast loop's hip strategy (push_reaction.h). Writes *q,
-  // reaction.
-  void AddJointFeedback(const engine::CheckedSensors& sensors, JointArray* q) {
+  // (observer.gyro_ankle_*_gain), the push damping while the push gate holds (push_hold) and the
+  // fast loop's hip strategy (push_reaction.h). Writes *q, reaction.
+  void AddJointFeedback(const engine::CheckedSensors& sensors, bool push_hold, JointArray* q) {
     const ObserverParams& ob = params.observer;
     if (!ob.enabled || queue.count == 0) return;
     const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
@@ -1002,6 +1003,17 @@ struct WalkingEngine::Impl {
       const Joint ar = left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll;
       (*q)[Index(ap)] += ob.gyro_ankle_pitch_gain * sensors.gyroscope[1];
       (*q)[Index(ar)] += ob.gyro_ankle_roll_gain * sensors.gyroscope[0];
+      body::ClampToLimits(model, q);
+    }
+    // the push damping while the push gate holds (push_reaction.h)
+    if (push_hold &&
+        (params.reaction.damping_pitch_gain != 0.0 || params.reaction.damping_roll_gain != 0.0)) {
+      const bool left = p0.support != SupportLeg::kRight;
+      const Eigen::Vector2d d =
+          engine::PushDampingOffset(params.reaction, push_hold, sensors.imu_valid,
+                                    {sensors.gyroscope[0], sensors.gyroscope[1]});
+      (*q)[Index(left ? Joint::kLAnklePitch : Joint::kRAnklePitch)] += d.x();
+      (*q)[Index(left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll)] += d.y();
       body::ClampToLimits(model, q);
     }
     if (params.reaction.hip_roll_gain != 0.0) {
@@ -1143,7 +1155,7 @@ struct WalkingEngine::Impl {
     // 4. plan, 5. control, 6. act
     PlanWhenDue();
     const Command command = Control(frame.joint_temperature, &out.debug);
-    Act(sensed.sensors, command, &out);
+    Act(sensed.sensors, push_hold, command, &out);
     // the output and its last check
     WriteOdometry(&out);
     WriteStatus(sensed, obs.u, &out);
