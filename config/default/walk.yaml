@@ -95,6 +95,10 @@ observer:                        # paper section 3: CoM observer and pendulum co
   heat_relief_height: 0.0        # [m] beyond the paper (issue 11, doc/soak.md): the commanded CoM rises by up to this as the hotter knee motor goes from heat_relief_start_c to heat_relief_full_c (less bent knees, less torque and heat; 0 = off)
   heat_relief_start_c: 60.0      # [C] no raise below this knee temperature (SensorFrame::joint_temperature, LoLA "Temperature")
   heat_relief_full_c: 74.0       # [C] the full raise from here (the Nao's motor board derates the current from 76 C)
+  rhythm_time_constant: 4.0      # [s] beyond the paper (issue 12, slow loop): the nominal phase duration grows by this time constant while the measured CoM y follows the expected swing by a regression slope below min_lateral_tracking (a robot that rocks in double support instead of swinging; doc/balance.md "The lateral rhythm"; 0 = off)
+  min_lateral_tracking: 0.7      # [-] that slope (above 2 minus it the duration shrinks back)
+  max_rhythm_change: 0.2         # [-] the phase duration at most (1 + this) times pendulum.single_support_duration
+  step_ratio_planned: true       # beyond the paper (issue 12, slow loop): the step ratio's sample is the measured step over the planner's planned one (the corrections' persistent shortening compensated with the servo lag; false = over the commanded step)
 
 reaction:                        # beyond the paper: the fast loop against pushes (doc/engine.md "The fast loop"); part of the closed loop (off with observer.enabled false)
   step: false                    # off by default (the weak_knees profile falls walking backward-left with it, doc/balance.md); the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it

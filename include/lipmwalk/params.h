@@ -210,6 +210,20 @@ struct ObserverParams {
   double heat_relief_height = 0.0;
   double heat_relief_start_c = 60.0;  ///< no raise below this knee temperature [deg C]
   double heat_relief_full_c = 74.0;   ///< the full raise from this knee temperature [deg C]
+  /// Beyond the paper (issue 12, the slow loop's lateral rhythm, core/observer/slow_loop.h): time
+  /// constant (in seconds of walking) of the factor on the nominal phase duration that grows while
+  /// the measured CoM y follows the expected swing by a regression slope below
+  /// min_lateral_tracking; 0 = off [s].
+  double rhythm_time_constant = 4.0;
+  /// The slope below which the rhythm slows (and 2 minus it, above which it speeds up again) [-].
+  double min_lateral_tracking = 0.7;
+  /// The factor's largest change: the phase duration at most (1 + this) times nominal [-].
+  double max_rhythm_change = 0.2;
+  /// Beyond the paper (issue 12, the slow loop's step ratio): the step ratio's sample is the
+  /// measured step over the step the planner planned (before the corrections: system 9 shortens
+  /// the steps of a robot whose CoM lags the pendulum, every step), so that the planner compensates
+  /// both; false = over the commanded step (the servos' lag alone) [-].
+  bool step_ratio_planned = true;
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -398,6 +412,10 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("observer.heat_relief_height", ob.heat_relief_height, ParamRange{0.0, 0.02}, "m");
   visit("observer.heat_relief_start_c", ob.heat_relief_start_c, ParamRange{20.0, 100.0}, "C");
   visit("observer.heat_relief_full_c", ob.heat_relief_full_c, ParamRange{20.0, 100.0}, "C");
+  visit("observer.rhythm_time_constant", ob.rhythm_time_constant, ParamRange{0.0, 100.0}, "s");
+  visit("observer.min_lateral_tracking", ob.min_lateral_tracking, ParamRange{0.0, 1.0}, "-");
+  visit("observer.max_rhythm_change", ob.max_rhythm_change, ParamRange{0.0, 0.5}, "-");
+  visit("observer.step_ratio_planned", ob.step_ratio_planned, ParamRange{0, 1}, "-");
 
   auto& re = p.reaction;
   visit("reaction.step", re.step, ParamRange{0, 1}, "-");

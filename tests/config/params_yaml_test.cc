@@ -85,7 +85,8 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
       LoadParams({DefaultFile(), ConfigDir() + "/ablations/strong_observer.yaml"});
   EXPECT_LT(strong.observer.measurement_std_y, Params{}.observer.measurement_std_y);
   for (const char* name :
-       {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch"}) {
+       {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
+        "no_lateral_rhythm", "step_ratio_commanded"}) {
     EXPECT_NO_THROW(LoadParams({DefaultFile(), ConfigDir() + "/ablations/" + name + ".yaml"}))
         << name;
   }

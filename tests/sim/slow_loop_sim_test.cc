@@ -63,5 +63,31 @@ GTEST_TEST(SlowLoopSimTest, TracksTheRequestedSpeedWithinFivePercent) {
   }
 }
 
+// Issue 12's CoM y-error target on the robots that rock instead of swinging (the lateral rhythm,
+// slow_loop.h): walking on the spot, the mean |expected - measured CoM y| over the last 10 s of
+// 12 s. Main 9480e30 (seed 1, lipmwalk-sim; the same as this engine with
+// observer.rhythm_time_constant 0): worn 4.39 mm, weak_knees 4.70 mm (the measured CoM y follows
+// the expected swing by a regression slope of 0.1-0.4); now 2.62 and 2.18 mm.
+GTEST_TEST(SlowLoopSimTest, TheLateralRhythmBringsTheCoMYErrorOfRockingRobotsBelowThreeMm) {
+  for (const char* profile : {"worn", "weak_knees"}) {
+    const std::string variation = std::string("robot_variation: {profile: ") + profile + "}\n";
+    const RunResult r = Walk({0.0, 0.0, 0.0}, 12.0, 1, variation, 3.0);
+    ASSERT_FALSE(r.fell) << profile;
+    EXPECT_LE(r.window.com_error_y_mm_mean, 3.0) << profile;
+  }
+}
+
+// Issue 12's speed tracking at 0.30 m/s on an imperfect robot (the step ratio over the planned
+// step, observer.step_ratio_planned): the corrections shortened every step of a robot whose CoM
+// lags the pendulum (worn: planned 0.064 m, commanded 0.055 m). weak_knees, seed 1, the true
+// speed over the last 10 s of 12 s: main 9480e30 0.90 of the request, now 0.97. (worn: 0.89 ->
+// 0.950, on the target's edge; doc/balance.md "Tracking 0.30 m/s".)
+GTEST_TEST(SlowLoopSimTest, TracksThirtyCentimetresPerSecondOnAWeakKneesRobot) {
+  const RunResult r =
+      Walk({0.30, 0.0, 0.0}, 12.0, 1, "robot_variation: {profile: weak_knees}\n", 3.0);
+  ASSERT_FALSE(r.fell);
+  EXPECT_NEAR(r.window.gt_mean_velocity.x / 0.30, 1.0, 0.05);
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim

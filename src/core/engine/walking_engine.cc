@@ -144,6 +144,8 @@ struct WalkingEngine::Impl {
     duration_ratio = observer::RatioEstimate{};
     step_ratio_x = observer::RatioEstimate{};
     duration_ratio_y = observer::RatioEstimate{};
+    lateral_sums = observer::LateralSums{};
+    rhythm = observer::RhythmState{};
     sideways_T_next = sideways_T_landing = last_executed = 0.0;
     commanded_phase_id = 0;
     phase_id = 0;
@@ -231,7 +233,12 @@ struct WalkingEngine::Impl {
     upper_follows_own = reached && !ub.head && !ub.arms;
   }
 
-  double NominalDuration() const { return params.pendulum.single_support_duration; }
+  // the slow loop's lateral rhythm stretches it (slow_loop.h; factor 1 when off)
+  double NominalDuration() const {
+    const double T0 = params.pendulum.single_support_duration;
+    const Pose2 asked = request.mode == WalkRequest::Mode::kSpeed ? request.speed : Pose2{};
+    return T0 * observer::CapRhythmFactor(rhythm.factor, T0, planner.speed, asked, params.planner);
+  }
 
   // The walking frame of the in-sync phase in W and the robot's frame for odometry.
   Pose2 RobotFrame() const {
@@ -378,6 +385,7 @@ struct WalkingEngine::Impl {
     if (plan.step_consumed) ++request.next_step;
     // the step just planned lands at the end of slot 1 (slow loop: UpdateSlowRatios)
     sideways_T_next = plan.stop ? 0.0 : duration_used;
+    planned_x_next = plan.stop ? 0.0 : achieved.x;
     // the r_x cap may have shortened the step: the planner accelerates from what was achieved.
     // Where the cap lengthened it (the pendulum was faster than planned), the planner keeps its
     // own speed: taking that one would raise the next step again, a runaway to the reach limit.
@@ -410,11 +418,19 @@ struct WalkingEngine::Impl {
                             &duration_ratio_y);
     }
     last_executed = executed;
+    if (std::abs(slot.feet.next_step.theta) <= observer::kRhythmMaxTurnStep) {
+      observer::UpdateRhythm(observer::LateralSlope(lateral_sums), executed,
+                             ob.rhythm_time_constant, ob.min_lateral_tracking, ob.max_rhythm_change,
+                             &rhythm);
+    }
     if (ob.step_ratio_time_constant > 0.0) {
       const Pose2 m = engine::CalcOdometryStep(params, slot.pendulum.support, commanded, X_LR);
       if (m.x != commanded.x || m.y != commanded.y) {
-        if (std::abs(commanded.x) > 0.02) {
-          observer::UpdateRatio(m.x / commanded.x, executed, ob.step_ratio_time_constant,
+        // over the planned step (observer.step_ratio_planned): the corrections' persistent
+        // shortening of the steps is compensated with the servos' lag
+        const double ref = ob.step_ratio_planned ? planned_x_landing : commanded.x;
+        if (std::abs(commanded.x) > 0.02 && std::abs(ref) > 0.02) {
+          observer::UpdateRatio(m.x / ref, executed, ob.step_ratio_time_constant,
                                 ob.max_step_ratio_change, &step_ratio_x);
         }
       }
@@ -615,7 +631,9 @@ struct WalkingEngine::Impl {
       if (ph.type != PhaseType::kStop && ph.t >= ph.t_e && queue.count >= 2) {
         const double overshoot = ph.t - ph.t_e;
         UpdateSlowRatios(queue.slot[0], measured.X_LR, measurement_ok && !push_hold);
+        lateral_sums = observer::LateralSums{};
         sideways_T_landing = sideways_T_next;
+        planned_x_landing = planned_x_next;
         X_WQ = Compose(X_WQ, ExecutedStep(queue.slot[0], measured.X_LR, measurement_ok));
         engine::ShiftQueue(&queue);
         queue.slot[0].pendulum.t = queue.slot[0].pendulum.t_b + overshoot;
@@ -677,6 +695,9 @@ struct WalkingEngine::Impl {
       const Eigen::Vector2d innovation =
           (raw - (tau > 0.0 ? innovation_bias : Eigen::Vector2d::Zero())).cwiseMax(-e).cwiseMin(e);
       debug.com_innovation = ToArray(innovation);
+      if (s0.pendulum.type == PhaseType::kWalk && measurement_ok) {
+        observer::AccumulateLateral(expected.p_QC.y(), x_m.y(), &lateral_sums);
+      }
       debug.com_expected = ToArray(expected.p_QC);
       debug.com_measured = ToArray(x_m);
       debug.com_estimated = debug.com_expected;
@@ -1007,6 +1028,9 @@ struct WalkingEngine::Impl {
   observer::RatioEstimate duration_ratio;    // executed / planned single support duration
   observer::RatioEstimate step_ratio_x;      // measured / commanded forward step
   observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step
+  observer::LateralSums lateral_sums;        // the in-sync phase's expected and measured CoM y
+  observer::RhythmState rhythm;              // the lateral rhythm's phase duration factor
+  double planned_x_next = 0.0, planned_x_landing = 0.0;
   double sideways_T_next = 0.0;     // T the planner sized the step landing after slot 1 with [s]
   double sideways_T_landing = 0.0;  // the same for the step landing at the end of slot 0 [s]
   double last_executed = 0.0;       // the previous walk phase's executed duration [s]

@@ -24,6 +24,62 @@ void UpdateRatio(double sample, double weight, double tau, double max_change,
   state->ratio = std::clamp(state->ratio + gain * (s - state->ratio), lo, hi);
 }
 
+void AccumulateLateral(double expected_y, double measured_y, LateralSums* sums) noexcept {
+  if (!std::isfinite(expected_y) || !std::isfinite(measured_y)) return;
+  ++sums->n;
+  sums->e += expected_y;
+  sums->m += measured_y;
+  sums->ee += expected_y * expected_y;
+  sums->em += expected_y * measured_y;
+}
+
+double LateralSlope(const LateralSums& sums) noexcept {
+  if (sums.n < kMinLateralCycles) return std::numeric_limits<double>::quiet_NaN();
+  const double n = sums.n;
+  const double mean_e = sums.e / n;
+  const double var_e = sums.ee / n - mean_e * mean_e;
+  if (!(var_e >= kMinLateralSwing * kMinLateralSwing)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return (sums.em / n - mean_e * sums.m / n) / var_e;
+}
+
+void UpdateRhythm(double slope, double weight, double tau, double min_tracking, double max_change,
+                  RhythmState* state) noexcept {
+  if (!(tau > 0.0) || !(weight > 0.0) || !std::isfinite(slope)) return;
+  const double s = std::clamp(slope, -1.0, 2.0);
+  state->tracking += std::min(1.0, weight / (kRhythmTrackingShare * tau)) * (s - state->tracking);
+  const double low = std::clamp(min_tracking, 0.0, 1.0);
+  const double high = 2.0 - low;
+  const double gain = std::min(1.0, weight / tau);
+  if (state->tracking < low) state->factor += gain * (low - state->tracking);
+  if (state->tracking > high) state->factor -= gain * (state->tracking - high);
+  state->factor = std::clamp(state->factor, 1.0, 1.0 + std::max(0.0, max_change));
+}
+
+double CapRhythmFactor(double factor, double nominal_duration, const Pose2& planned_speed,
+                       const Pose2& requested_speed, const PlannerParams& limits) noexcept {
+  double cap = factor;
+  const auto bound = [&](double step_at_one, double max_step) {
+    if (std::isfinite(step_at_one) && step_at_one > 0.0 && max_step > 0.0) {
+      cap = std::min(cap, kRhythmStepMargin * max_step / step_at_one);
+    }
+  };
+  const auto larger = [](double a, double b) {
+    if (!std::isfinite(b)) return a;
+    return std::abs(b) > std::abs(a) ? b : a;
+  };
+  const Pose2 v{larger(planned_speed.x, requested_speed.x),
+                larger(planned_speed.y, requested_speed.y),
+                larger(planned_speed.theta, requested_speed.theta)};
+  if (std::abs(v.theta) > kRhythmMaxTurnRate) return 1.0;
+  const double T = nominal_duration;
+  bound(std::abs(v.x) * T, v.x >= 0.0 ? limits.max_step_forward : limits.max_step_backward);
+  bound(2.0 * std::abs(v.y) * T, limits.max_step_sideways);
+  bound(2.0 * std::abs(v.theta) * T, limits.max_step_turn);
+  return std::max(1.0, cap);
+}
+
 double HeatReliefTarget(double hottest_c, double start_c, double full_c,
                         double max_raise) noexcept {
   if (!std::isfinite(hottest_c) || !(max_raise > 0.0) || !(full_c > start_c)) return 0.0;

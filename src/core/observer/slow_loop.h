@@ -29,6 +29,8 @@
 #include <Eigen/Core>
 
 #include "lipmwalk/joints.h"
+#include "lipmwalk/params.h"
+#include "lipmwalk/types.h"
 
 namespace lipmwalk::observer {
 
@@ -65,6 +67,82 @@ struct RatioEstimate {
 /// @param max_change bound on |ratio − 1| [-], in [0, 1)
 void UpdateRatio(double sample, double weight, double tau, double max_change,
                  RatioEstimate* state) noexcept;
+
+/// The lateral rhythm (observer.rhythm_time_constant, observer.min_lateral_tracking,
+/// observer.max_rhythm_change; issue 12, doc/balance.md "The lateral rhythm"): how well the
+/// measured CoM follows the expected one's lateral swing, and the phase duration stretched where it
+/// does not. On the simulated worn and weak_knees robots walking on the spot at the 0.25 s phase
+/// the measured CoM y moves with the expected one by a regression slope of 0.1-0.4 (nominal 1.0):
+/// the swing foot lifts 7-8 mm instead of 12 mm and lands at 60-70 % of the phase, the robot
+/// rocks in double support and the CoM y-error is 4.4-4.7 mm. At 0.27-0.28 s the same robots
+/// swing with a slope of 0.9-1.2 (error 2.1-2.9 mm): the gait has a second, stable mode that the
+/// slower rhythm reaches (measured, doc/balance.md).
+
+/// One phase's sums of the expected and measured CoM y (in the in-sync frame Q) [m, m^2].
+struct LateralSums {
+  int n = 0;
+  double e = 0.0, m = 0.0, ee = 0.0, em = 0.0;
+};
+
+/// Adds one cycle's expected and measured CoM y [m] (non-finite values are skipped).
+void AccumulateLateral(double expected_y, double measured_y, LateralSums* sums) noexcept;
+
+/// The phase's regression slope of the measured on the expected CoM y, cov(e, m) / var(e): 1 when
+/// the robot swings as the pendulum does (a constant offset does not count), 0 when it does not
+/// swing, above 1 when it swings further. NaN when the phase had fewer than kMinLateralCycles
+/// cycles or the expected swing's standard deviation was below kMinLateralSwing (nothing to
+/// compare).
+inline constexpr int kMinLateralCycles = 8;
+inline constexpr double kMinLateralSwing = 0.002;  ///< [m]
+double LateralSlope(const LateralSums& sums) noexcept;
+
+/// The tracking estimate and the phase duration factor it drives.
+struct RhythmState {
+  double tracking = 1.0;  ///< low-passed LateralSlope [-]
+  double factor = 1.0;    ///< the nominal phase duration's factor, in [1, 1 + max_change] [-]
+};
+
+/// The tracking estimate's time constant, as a share of the factor's (tau / 8: the estimate
+/// settles within two phases, the factor over several) [-].
+inline constexpr double kRhythmTrackingShare = 0.125;
+
+/// One walk phase: the slope sample (clamped to [-1, 2]) enters the tracking estimate with weight
+/// min(1, weight / (kRhythmTrackingShare tau)); then, while the estimate is below min_tracking the
+/// factor grows by min(1, weight / tau) (min_tracking − tracking), while it is above
+/// 2 − min_tracking it shrinks by min(1, weight / tau) (tracking − (2 − min_tracking)), and in
+/// between it holds (the band keeps a robot that swings from drifting back over the edge of its
+/// second mode); the factor is clamped to [1, 1 + max_change]. tau <= 0, weight <= 0 or a
+/// non-finite sample leave the state unchanged.
+/// @param slope      LateralSlope of the phase [-]
+/// @param weight     the phase's executed duration [s]
+/// @param tau        time constant of the factor [s] (observer.rhythm_time_constant)
+/// @param min_tracking slope below which the rhythm slows (observer.min_lateral_tracking), in (0,
+/// 1]
+/// @param max_change largest |factor − 1| (observer.max_rhythm_change), >= 0
+void UpdateRhythm(double slope, double weight, double tau, double min_tracking, double max_change,
+                  RhythmState* state) noexcept;
+
+/// The rhythm never costs speed: the factor is capped where the planner's step for the current
+/// speed would reach kRhythmStepMargin of a step limit at the nominal duration T0 f: a forward
+/// step is about v_x T, a sideways or turning step of the outer foot 2 v T, so the cap is
+/// f <= margin max_step / (v T0) per axis (forward or backward by the sign of v_x; 2 v T0 for y and
+/// the turn). The speed per axis is the larger of the planned one and the requested one (speed
+/// mode; zero otherwise). The cap leaves out the duration and step ratios, with which the planner
+/// sizes the steps (their product is below 1 where the phases run short and the servos lag): with
+/// them the cap moved the phase duration from phase to phase as the ratios did, and the worn robot
+/// fell at 0.30 m/s (seeds 1 and 2 of 3, lipmwalk-sim, 20 s); with the planned speed alone it fed
+/// back on itself (a walk that slowed released the cap, the longer phase that followed could not
+/// achieve its step, the planner slowed further). Returns the capped factor, never below 1; the
+/// factor itself where no axis binds (or a speed is 0 or non-finite).
+/// Turning keeps the nominal duration: above kRhythmMaxTurnRate (planned or requested) the factor
+/// is 1, and a phase whose step turns by more than kRhythmMaxTurnStep gives no sample (measured:
+/// with the rhythm on while turning, the nominal robot turned on the spot at 0.86 of a 1.0 rad/s
+/// request, lipmwalk-sim, seed 1; the duration ratio leaves turning out likewise).
+inline constexpr double kRhythmStepMargin = 0.95;   ///< [-]
+inline constexpr double kRhythmMaxTurnRate = 0.1;   ///< [rad/s]
+inline constexpr double kRhythmMaxTurnStep = 0.02;  ///< [rad]
+double CapRhythmFactor(double factor, double nominal_duration, const Pose2& planned_speed,
+                       const Pose2& requested_speed, const PlannerParams& limits) noexcept;
 
 /// The heat relief (issue 11, doc/soak.md "Fourth round"): how far the commanded CoM is raised
 /// because a knee motor is hot. A bent knee carries the body's weight on a lever that grows with

@@ -158,5 +158,100 @@ GTEST_TEST(SlowLoopTest, HottestKneeIgnoresOtherJointsAndBadValues) {
   EXPECT_TRUE(std::isnan(HottestKnee(SensorFrame{}.joint_temperature)));  // not reported
 }
 
+// The lateral tracking's slope: a measured swing m = a e + b over a phase gives a whatever the
+// offset b; a phase with too few cycles or no expected swing gives no sample.
+GTEST_TEST(SlowLoopTest, LateralSlopeIsTheRegressionSlopeOfMeasuredOnExpected) {
+  for (const double a : {1.0, 0.3, -0.2, 1.4}) {
+    LateralSums s;
+    for (int k = 0; k < 21; ++k) {
+      const double e = 0.010 * std::sin(3.14159265358979 * k / 20.0) - 0.004;  // a phase's swing
+      AccumulateLateral(e, a * e + 0.003, &s);
+    }
+    EXPECT_EQ(s.n, 21);
+    EXPECT_NEAR(LateralSlope(s), a, 1e-9) << a;
+  }
+  LateralSums few;
+  for (int k = 0; k < kMinLateralCycles - 1; ++k) AccumulateLateral(0.01 * k, 0.01 * k, &few);
+  EXPECT_TRUE(std::isnan(LateralSlope(few)));
+  AccumulateLateral(std::numeric_limits<double>::quiet_NaN(), 0.0, &few);  // skipped
+  EXPECT_EQ(few.n, kMinLateralCycles - 1);
+  AccumulateLateral(0.01 * (kMinLateralCycles - 1), 0.01 * (kMinLateralCycles - 1), &few);
+  EXPECT_NEAR(LateralSlope(few), 1.0, 1e-9);
+  LateralSums flat;  // an expected swing of 1 mm standard deviation (< kMinLateralSwing)
+  for (int k = 0; k < 20; ++k) AccumulateLateral(k % 2 ? 0.001 : -0.001, 0.0, &flat);
+  EXPECT_TRUE(std::isnan(LateralSlope(flat)));
+}
+
+// The rhythm: below min_tracking the factor grows by (weight / tau) (min_tracking - tracking) per
+// phase, within the band it holds, above 2 - min_tracking it shrinks; always within [1, 1 + max].
+GTEST_TEST(SlowLoopTest, RhythmGrowsWhileTheSwingIsNotFollowedAndHoldsInTheBand) {
+  const double tau = 4.0, w = 0.25, lo = 0.7, max_change = 0.2;
+  RhythmState s;
+  // the tracking estimate: one phase moves it by min(1, w / (tau / 8)) = 0.5 of the way
+  UpdateRhythm(0.2, w, tau, lo, max_change, &s);
+  EXPECT_NEAR(s.tracking, 1.0 + 0.5 * (0.2 - 1.0), 1e-12);  // 0.6
+  EXPECT_NEAR(s.factor, 1.0 + (w / tau) * (lo - 0.6), 1e-12);
+  const double f1 = s.factor;
+  UpdateRhythm(0.2, w, tau, lo, max_change, &s);  // tracking 0.4
+  EXPECT_NEAR(s.tracking, 0.4, 1e-12);
+  EXPECT_NEAR(s.factor, f1 + (w / tau) * (lo - 0.4), 1e-12);
+  for (int k = 0; k < 200; ++k) UpdateRhythm(0.2, w, tau, lo, max_change, &s);
+  EXPECT_EQ(s.factor, 1.0 + max_change);  // saturated, no further
+  // the slower rhythm swings (slope 1.15, inside [0.7, 1.3]): the factor holds
+  for (int k = 0; k < 200; ++k) UpdateRhythm(1.15, w, tau, lo, max_change, &s);
+  EXPECT_NEAR(s.tracking, 1.15, 1e-9);
+  EXPECT_EQ(s.factor, 1.0 + max_change);
+  // swinging much further than expected: it shrinks back, never below 1
+  UpdateRhythm(1.8, w, tau, lo, max_change, &s);
+  const double t = 1.15 + 0.5 * (1.8 - 1.15);
+  EXPECT_NEAR(s.factor, 1.0 + max_change - (w / tau) * (t - 1.3), 1e-12);
+  for (int k = 0; k < 200; ++k) UpdateRhythm(5.0, w, tau, lo, max_change, &s);  // clamped to 2
+  EXPECT_NEAR(s.tracking, 2.0, 1e-9);
+  EXPECT_EQ(s.factor, 1.0);
+}
+
+GTEST_TEST(SlowLoopTest, RhythmIgnoresBadInput) {
+  RhythmState s;
+  s.factor = 1.1;
+  s.tracking = 0.5;
+  UpdateRhythm(std::numeric_limits<double>::quiet_NaN(), 0.25, 4.0, 0.7, 0.2, &s);
+  UpdateRhythm(0.1, 0.25, 0.0, 0.7, 0.2, &s);  // off
+  UpdateRhythm(0.1, 0.0, 4.0, 0.7, 0.2, &s);   // no phase
+  EXPECT_EQ(s.factor, 1.1);
+  EXPECT_EQ(s.tracking, 0.5);
+  UpdateRhythm(1.0, 0.25, 4.0, 0.7, 0.0, &s);  // no room: back to 1
+  EXPECT_EQ(s.factor, 1.0);
+}
+
+// The cap: the planner's step at the nominal duration T0 f is about f v_x T0 (forward), 2 f v T0
+// (the outer foot sideways and turning), so the cap is margin max_step / (v T0) on the axis that
+// binds, never below 1.
+GTEST_TEST(SlowLoopTest, RhythmFactorIsCappedWhereTheStepLimitWouldBind) {
+  const PlannerParams lim;  // 0.08 forward, 0.06 backward, 0.11 sideways, 0.9 rad
+  const double T = 0.25;
+  EXPECT_EQ(CapRhythmFactor(1.2, T, Pose2{}, Pose2{}, lim), 1.2);  // on the spot
+  // 0.30 m/s: 0.075 m at f = 1, the cap 0.95 0.08 / 0.075 = 1.013
+  EXPECT_NEAR(CapRhythmFactor(1.2, T, Pose2{0.30, 0.0, 0.0}, Pose2{}, lim),
+              kRhythmStepMargin * 0.08 / (0.30 * T), 1e-12);
+  EXPECT_EQ(CapRhythmFactor(1.2, T, Pose2{0.10, 0.0, 0.0}, Pose2{}, lim), 1.2);  // room enough
+  // the requested speed counts where it is the larger (the planner still accelerating)
+  EXPECT_NEAR(CapRhythmFactor(1.2, T, Pose2{0.05, 0.0, 0.0}, Pose2{0.28, 0.0, 0.0}, lim),
+              kRhythmStepMargin * 0.08 / (0.28 * T), 1e-12);
+  EXPECT_EQ(CapRhythmFactor(1.2, T, Pose2{0.05, 0.0, 0.0}, Pose2{0.40, 0.0, 0.0}, lim), 1.0);
+  // backward: the backward limit
+  EXPECT_NEAR(CapRhythmFactor(1.2, T, Pose2{-0.2, 0.0, 0.0}, Pose2{}, lim),
+              kRhythmStepMargin * 0.06 / (0.2 * T), 1e-12);
+  // sideways: the outer foot's step covers two phases
+  EXPECT_NEAR(CapRhythmFactor(1.2, T, Pose2{0.0, 0.18, 0.0}, Pose2{}, lim),
+              kRhythmStepMargin * 0.11 / (2.0 * 0.18 * T), 1e-12);
+  // turning keeps the nominal duration
+  EXPECT_EQ(CapRhythmFactor(1.2, T, Pose2{0.0, 0.0, 1.0}, Pose2{}, lim), 1.0);
+  EXPECT_EQ(CapRhythmFactor(1.2, T, Pose2{}, Pose2{0.0, 0.0, -0.11}, lim), 1.0);
+  EXPECT_EQ(CapRhythmFactor(1.2, T, Pose2{0.0, 0.0, 0.09}, Pose2{}, lim), 1.2);
+  EXPECT_EQ(
+      CapRhythmFactor(1.2, T, Pose2{}, Pose2{std::numeric_limits<double>::quiet_NaN(), 0, 0}, lim),
+      1.2);
+}
+
 }  // namespace
 }  // namespace lipmwalk::observer
