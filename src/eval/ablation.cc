@@ -21,7 +21,7 @@ double Number(const YAML::Node& n) {
 
 int DigitsFor(const std::string& key) {
   if (key == "turn_max_dps" || key == "odometry_error_deg") return 1;
-  if (key.rfind("com_error", 0) == 0 || key.rfind("odometry", 0) == 0) return 2;
+  if (key.find("com_error") != std::string::npos || key.rfind("odometry", 0) == 0) return 2;
   return 3;
 }
 
@@ -35,6 +35,24 @@ std::map<std::string, MetricOverSeeds> ReadSeedStatistics(const std::string& met
     throw std::runtime_error(metrics_json + ": " + e.what());
   }
   const YAML::Node stats = root["seed_statistics"];
+  const YAML::Node balance = root["balance"] ? root["balance"]["statistics"] : YAML::Node();
+  if ((!stats || !stats.IsMap()) && balance && balance.IsSequence()) {
+    // lipmwalk-eval --balance: the closed loop's statistic per metric, over its sample (robots, or
+    // robots x seeds), as "balance.<key>"; `seeds` is the sample's size
+    std::map<std::string, MetricOverSeeds> out;
+    for (const YAML::Node& row : balance) {
+      if (!row.IsMap() || !row["key"] || !row["closed"] || !row["closed"].IsMap()) continue;
+      const YAML::Node c = row["closed"];
+      MetricOverSeeds m;
+      m.median = m.reported = Number(c["median"]);
+      m.ci95_lo = Number(c["ci95_lo"]);
+      m.ci95_hi = Number(c["ci95_hi"]);
+      m.seeds = c["n"] ? c["n"].as<int>() : 0;
+      m.resolution = kNaN;
+      out["balance." + row["key"].as<std::string>()] = m;
+    }
+    return out;
+  }
   if (!stats || !stats.IsMap()) {
     throw std::runtime_error(metrics_json +
                              ": no seed_statistics (an evaluation of this version, "
@@ -98,12 +116,20 @@ const char* VerdictText(NoiseVerdict v) {
 
 const std::vector<std::string>& AblationKeys() {
   static const std::vector<std::string> keys = {
-      "forward_max_mps",         "backward_max_mps",
-      "sideways_max_mps",        "turn_max_dps",
-      "com_error_y_mm.in_place", "com_error_y_mm.max_forward",
-      "push_max_Ns.lateral",     "push_max_Ns.forward",
-      "push_max_Ns.backward",    "push_max_Ns_open_loop.lateral",
-      "odometry_error_pct",      "odometry_error_deg"};
+      "forward_max_mps", "backward_max_mps", "sideways_max_mps", "turn_max_dps",
+      "com_error_y_mm.in_place", "com_error_y_mm.max_forward", "push_max_Ns.lateral",
+      "push_max_Ns.forward", "push_max_Ns.backward", "push_max_Ns_open_loop.lateral",
+      "odometry_error_pct", "odometry_error_deg",
+      // lipmwalk-eval --balance (issue 12; the closed loop's, over its sample)
+      "balance.com_error_y.on_the_spot", "balance.com_error_y.full_speed",
+      "balance.tracking.forward_0.10", "balance.tracking.forward_0.20",
+      "balance.tracking.forward_0.30", "balance.tracking.sideways_0.10",
+      "balance.tracking.turning_1.00", "balance.max_speed.forward", "balance.max_speed.backward",
+      "balance.max_speed.sideways", "balance.max_speed.turning", "balance.push.on_the_spot.lateral",
+      "balance.push.on_the_spot.forward", "balance.push.on_the_spot.backward",
+      "balance.push.half_speed.lateral", "balance.push.half_speed.forward",
+      "balance.push.half_speed.backward", "balance.calibration.single_joint",
+      "balance.calibration.joint_pairs"};
   return keys;
 }
 
@@ -131,6 +157,9 @@ std::string FormatAblationTable(const std::vector<std::string>& names,
     return it == run.end() ? MetricOverSeeds{kNaN, kNaN, kNaN, kNaN, 0, kNaN} : it->second;
   };
   for (const std::string& key : AblationKeys()) {
+    bool any = false;  // a metric that no evaluation has (the others' kind) gets no row
+    for (const auto& run : runs) any = any || run.count(key) > 0;
+    if (!any) continue;
     const int d = DigitsFor(key);
     md << "| " << key << " |";
     for (const auto& run : runs) {

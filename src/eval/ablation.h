@@ -28,7 +28,10 @@ struct MetricOverSeeds {
   double resolution = 0.0;  ///< a push search's resolution [N s]; NaN for the other metrics
 };
 
-/// Metric key -> its statistic, from a metrics.json file.
+/// Metric key -> its statistic, from a metrics.json file: its "seed_statistics", or, for an
+/// evaluation of `--balance`, its "balance.statistics" as "balance.<key>" (the closed loop's
+/// median and interval over the metric's sample, robots or robots x seeds; `seeds` is the sample's
+/// size).
 /// @throws std::runtime_error naming the file if it cannot be read or has no seed_statistics
 std::map<std::string, MetricOverSeeds> ReadSeedStatistics(const std::string& metrics_json);
 
@@ -49,12 +52,14 @@ NoiseVerdict PairedVerdict(const SampleStatistic& diff, double resolution = 0.0)
 /// "within noise", "higher (beyond noise)", "lower (beyond noise)", "one seed", "not measured".
 const char* VerdictText(NoiseVerdict v);
 
-/// The table (markdown): one row per metric key, one column per evaluation (names[0] is the
+/// The table (markdown): one row per metric key that at least one evaluation has, one column per
+/// evaluation (names[0] is the
 /// baseline) with "median [lo .. hi]", and the verdict of each overlay against the baseline.
 std::string FormatAblationTable(const std::vector<std::string>& names,
                                 const std::vector<std::map<std::string, MetricOverSeeds>>& runs);
 
-/// The metric keys of the table, in order (speeds, CoM errors, pushes on the spot, odometry).
+/// The metric keys of the table, in order (speeds, CoM errors, pushes on the spot, odometry; then
+/// the balance evaluation's).
 const std::vector<std::string>& AblationKeys();
 
 }  // namespace lipmwalk::eval

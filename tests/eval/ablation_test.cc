@@ -91,6 +91,22 @@ GTEST_TEST(AblationTest, SeedStatisticsAreReadFromMetricsJson) {
   EXPECT_DOUBLE_EQ(m.at("forward_max_mps").ci95_lo, 0.38);
   EXPECT_EQ(m.at("forward_max_mps").seeds, 3);
   EXPECT_TRUE(std::isnan(m.at("odometry_error_pct").median));
+  // a balance evaluation's statistics (the closed loop's)
+  std::ofstream(path)
+      << "{\"balance\": {\"statistics\": [{\"key\": \"com_error_y.on_the_spot\", "
+         "\"closed\": {\"n\": 5, \"falls\": 0, \"median\": 4.64, \"ci95_lo\": 2.46, "
+         "\"ci95_hi\": 5.54}, \"open\": {\"n\": 5, \"median\": 7.8}}]}}\n";
+  const std::map<std::string, MetricOverSeeds> b = ReadSeedStatistics(path);
+  ASSERT_EQ(b.count("balance.com_error_y.on_the_spot"), 1u);
+  EXPECT_DOUBLE_EQ(b.at("balance.com_error_y.on_the_spot").median, 4.64);
+  EXPECT_DOUBLE_EQ(b.at("balance.com_error_y.on_the_spot").ci95_hi, 5.54);
+  EXPECT_EQ(b.at("balance.com_error_y.on_the_spot").seeds, 5);
+  const std::string md = FormatAblationTable({"main", "x"}, {b, b});
+  EXPECT_NE(md.find("| balance.com_error_y.on_the_spot | 4.64 [2.46 .. 5.54] | 4.64 [2.46 .. 5.54] "
+                    "| within noise |"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("forward_max_mps"), std::string::npos) << md;  // in neither: no row
   std::ofstream(path) << "{\"forward_max_mps\": 0.4}\n";
   EXPECT_THROW(ReadSeedStatistics(path), std::runtime_error);
   std::filesystem::remove(path);
