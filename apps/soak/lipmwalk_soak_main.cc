@@ -1,10 +1,12 @@
-// lipmwalk-soak --robots N --seeds K --minutes M [--pushes] [--out DIR] [--jobs J] [--video]
-//               [--only NAME,...] [--params FILE ...]
+// lipmwalk-soak --robots N --seeds K [--first-seed S] --minutes M [--pushes] [--out DIR]
+//               [--jobs J] [--video] [--only NAME,...] [--params FILE ...]
 // lipmwalk-soak --robots N --grid [--out DIR] [--jobs J] [--only ...] [--params FILE ...]
 //
 // --grid: the region grid (eval::RegionGridPoints, GridTimeline): 52 fixed speed requests over
 // config/'s speed ellipsoid, each held 6 s from standing and then reversed for 6 s; the report's
 // "seed" is the point's index + 1.
+// --first-seed S: the games' seeds are S..S+K-1 (default 1), e.g. --first-seed 4 --seeds 1 replays
+// seed 4's games alone.
 // --params FILE: an overlay for the engine of every run; the requests are still drawn from the
 // speed region of config/ (without the overlays), so that a narrower region (the planner clips)
 // is measured against the same requests.
@@ -49,7 +51,7 @@ std::string SourceDir() {
 
 int main(int argc, char** argv) {
   namespace cli = lipmwalk::cli;
-  int robots = -1, seeds = -1, jobs = 1;
+  int robots = -1, seeds = -1, jobs = 1, first_seed = 1;
   double minutes = -1.0;
   bool pushes = false, video = false;
   std::string out_dir = "out/soak", only;
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
       ->transform(cli::Integer(0, 200));
   app.add_option("--seeds", seeds, "Games per robot, seeds 1..K (not with --grid)")
       ->transform(cli::Integer(1, 100));
+  app.add_option("--first-seed", first_seed,
+                 "The first game seed: seeds S..S+K-1 (not with --grid)")
+      ->transform(cli::Integer(1, 1000000));
   app.add_option("--minutes", minutes, "Simulated minutes per game (not with --grid)")
       ->check(cli::RealAbove(0.0, 600.0, "min"));
   bool grid = false;
@@ -83,8 +88,8 @@ int main(int argc, char** argv) {
       ->type_name("FILE");
   if (const int status = cli::Parse(app, argc, argv); status >= 0) return status;
   if (out_dir.empty()) return cli::UsageError(app, "--out needs a directory");
-  if (grid && (seeds > 0 || minutes > 0.0 || pushes)) {
-    return cli::UsageError(app, "--grid takes no --seeds, --minutes or --pushes");
+  if (grid && (seeds > 0 || minutes > 0.0 || pushes || first_seed != 1)) {
+    return cli::UsageError(app, "--grid takes no --seeds, --first-seed, --minutes or --pushes");
   }
   if (!grid && (seeds < 0 || minutes < 0.0)) {
     return cli::UsageError(app, "--seeds and --minutes are required (or --grid)");
@@ -116,6 +121,7 @@ int main(int argc, char** argv) {
     ev::SoakOptions options;
     options.minutes = minutes;
     options.seeds = seeds;
+    options.first_seed = first_seed;
     options.pushes = pushes;
     options.jobs = jobs;
     options.video = video;

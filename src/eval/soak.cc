@@ -560,6 +560,7 @@ int SoakResult::falls() const {
 SoakResult RunSoak(const std::vector<PopulationRobot>& robots, const SoakOptions& options,
                    const std::function<void(const std::string&)>& log) {
   if (options.seeds < 1) throw std::invalid_argument("RunSoak: seeds must be >= 1");
+  if (options.first_seed < 1) throw std::invalid_argument("RunSoak: first_seed must be >= 1");
   if (!(options.minutes > 0.0)) throw std::invalid_argument("RunSoak: minutes must be > 0");
   SoakResult result;
   result.options = options;
@@ -576,7 +577,8 @@ SoakResult RunSoak(const std::vector<PopulationRobot>& robots, const SoakOptions
   std::mutex log_mutex;
   ForEachInParallel(n, std::max(1, options.jobs), [&](int i) {
     const PopulationRobot& robot = robots[i / seeds];
-    const std::uint64_t seed = static_cast<std::uint64_t>(i % seeds) + 1;
+    const std::uint64_t seed =
+        static_cast<std::uint64_t>(i % seeds) + (options.grid ? 1 : options.first_seed);
     const auto g0 = std::chrono::steady_clock::now();
     result.games[i] = RunSoakGame(robot, seed, options);
     if (log) {
@@ -684,7 +686,7 @@ std::string FormatSoakJson(const SoakResult& r) {
   }
   o << "{\n  \"tool\": \"lipmwalk-soak\",\n  \"git_commit\": " << sim::JsonQuote(r.git_commit)
     << ",\n  \"options\": {\"minutes\": " << JsonNum(r.options.minutes)
-    << ", \"seeds\": " << r.options.seeds
+    << ", \"seeds\": " << r.options.seeds << ", \"first_seed\": " << r.options.first_seed
     << ", \"pushes\": " << (r.options.pushes ? "true" : "false") << ", \"jobs\": " << r.options.jobs
     << ", \"robots\": " << r.robots.size() << "},\n";
   o << "  \"simulated_h\": " << JsonNum(sim_s / 3600.0) << ",\n  \"falls\": " << r.falls()

@@ -199,7 +199,8 @@ struct SoakGameResult {
 
 struct SoakOptions {
   double minutes = 10.0;  ///< simulated minutes per game
-  int seeds = 1;          ///< games per robot: seeds 1..seeds
+  int seeds = 1;          ///< games per robot: seeds first_seed..first_seed + seeds - 1
+  int first_seed = 1;     ///< the first game seed (>= 1; a single game: first_seed, seeds 1)
   bool pushes = false;
   int jobs = 1;
   /// RunSoak: the region grid instead of random games: each robot plays the GridTimeline of
