@@ -65,6 +65,12 @@ planner:                         # walk request -> steps
   target_tolerance_theta: 0.05   # [rad]
   stop_step_max_x: 0.04          # [m] the walk may end directly after a step shorter than this
   min_phase_duration_ratio: 0.0  # [-] beyond the paper: the corrections may shorten a walk phase to no less than this share of its planned duration (the landing foot moves instead); 0 = off (doc/soak.md)
+  governor_tilt_start: 0.10      # [rad] beyond the paper (walk governor, src/core/engine/walk_governor.h): the torso's tilt from the gait's posture above which the requested speed is scaled down
+  governor_tilt_full: 0.20       # [rad] ... down to governor_min_scale at this tilt
+  governor_min_scale: 1.0        # [-] the smallest speed scale (0 = walk in place); 1 = off
+  governor_hold: 0.5             # [s] the scale is held this long after the tilt is back below governor_tilt_start
+  governor_recovery: 2.0         # [s] then it rises from governor_min_scale back to 1 over this time
+  step_list_speed_limit: false  # beyond the paper: true = a step list's steps are clipped, as speeds, into the speed region too (not only into the step limits); false = as before (doc/soak.md)
 
 observer:                        # paper section 3: CoM observer and pendulum correction
   enabled: true                  # false = open loop: the model alone (no correction, no gyro feedback); the measurement is only logged (observer.gyro_odometry stays on)

@@ -128,6 +128,20 @@ struct PlannerParams {
   /// change would come earlier, the landing foot moves instead (the inverse of Algorithm 1,
   /// within observer.max_step_adjustment; engine::ReplanSuccessor). 0 = off (the paper) [-].
   double min_phase_duration_ratio = 0.0;
+  /// Beyond the paper (issue 11, the walk governor, src/core/engine/walk_governor.h): when the
+  /// torso tilts away from the gait's posture by more than governor_tilt_start, the requested
+  /// speed (and a target's speed ratio) is scaled down, to governor_min_scale at
+  /// governor_tilt_full; held governor_hold after the tilt is back, then it rises back to 1 over
+  /// governor_recovery. governor_min_scale 1 = off [rad, rad, -, s, s].
+  double governor_tilt_start = 0.10;
+  double governor_tilt_full = 0.20;
+  double governor_min_scale = 1.0;
+  double governor_hold = 0.5;
+  double governor_recovery = 2.0;
+  /// Beyond the paper (issue 11, doc/soak.md): 1 = a step list's steps are clipped, as speeds,
+  /// into the speed region too (planner::ClipStepToSpeedRegion), not only into the step limits;
+  /// 0 = the step limits alone (as before).
+  bool step_list_speed_limit = false;
 };
 
 /// Paper section 3: the centre of mass observer and the pendulum correction.
@@ -364,6 +378,12 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("planner.target_tolerance_theta", pl.target_tolerance_theta, ParamRange{0.001, 0.5}, "rad");
   visit("planner.stop_step_max_x", pl.stop_step_max_x, ParamRange{0.0, 0.1}, "m");
   visit("planner.min_phase_duration_ratio", pl.min_phase_duration_ratio, ParamRange{0.0, 1.0}, "-");
+  visit("planner.governor_tilt_start", pl.governor_tilt_start, ParamRange{0.0, 0.8}, "rad");
+  visit("planner.governor_tilt_full", pl.governor_tilt_full, ParamRange{0.0, 0.8}, "rad");
+  visit("planner.governor_min_scale", pl.governor_min_scale, ParamRange{0.0, 1.0}, "-");
+  visit("planner.governor_hold", pl.governor_hold, ParamRange{0.0, 10.0}, "s");
+  visit("planner.governor_recovery", pl.governor_recovery, ParamRange{0.0, 20.0}, "s");
+  visit("planner.step_list_speed_limit", pl.step_list_speed_limit, ParamRange{0.0, 1.0}, "-");
 
   auto& ob = p.observer;
   visit("observer.enabled", ob.enabled, ParamRange{0, 1}, "-");

@@ -19,6 +19,7 @@
 #include "core/engine/sense.h"
 #include "core/engine/stability.h"
 #include "core/engine/swing_trajectory.h"
+#include "core/engine/walk_governor.h"
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
@@ -140,6 +141,7 @@ struct WalkingEngine::Impl {
     push_gate = engine::PushGateState{};
     com_offset = observer::ComOffsetState{};
     heat_relief = observer::HeatReliefState{};
+    governor = engine::WalkGovernorState{};
     planned_duration = 0.0;
     duration_ratio = observer::RatioEstimate{};
     step_ratio_x = observer::RatioEstimate{};
@@ -357,7 +359,8 @@ struct WalkingEngine::Impl {
       in.duration = duration * duration_ratio_y.ratio;
       duration_used = duration;
       in.duration_x = duration_x * duration_ratio.ratio / step_ratio_x.ratio;
-      plan = planner::PlanStep(params.planner, request, in, &planner);
+      plan = planner::PlanStep(params.planner, engine::GovernRequest(governor, request), in,
+                               &planner);
       // the lateral amplitude always comes from the nominal duration (and the step size)
       const double amplitude_duration =
           planner::StepDuration(params.planner, NominalDuration(), plan.step);
@@ -858,6 +861,10 @@ struct WalkingEngine::Impl {
     balance.com_error = Eigen::Vector2d(debug.com_measured[0] - debug.com_expected[0],
                                         debug.com_measured[1] - debug.com_expected[1]);
     out.stability = engine::ClassifyStability(balance);
+    // the walk governor (walk_governor.h): the closed loop slows the walk while the torso tilts
+    if (params.observer.enabled) {
+      engine::UpdateWalkGovernor(params.planner, balance, params.cycle_time, &governor);
+    }
     out.leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
     if (queue.count > 0) {
       const engine::PhaseSlot& s0 = queue.slot[0];
@@ -1004,6 +1011,7 @@ struct WalkingEngine::Impl {
   engine::PushGateState push_gate;           // a push is not an offset: the slow estimates hold
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
   observer::HeatReliefState heat_relief;     // the slow loop's stance raise for hot knees
+  engine::WalkGovernorState governor;        // the walk governor's speed scale (walk_governor.h)
   observer::RatioEstimate duration_ratio;    // executed / planned single support duration
   observer::RatioEstimate step_ratio_x;      // measured / commanded forward step
   observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step

@@ -172,6 +172,14 @@ Pose2 ClipStepToRegion(const PlannerParams& params, const Pose2& step) {
                               params.max_step_sideways, params.max_step_turn, p);
 }
 
+Pose2 ClipStepToSpeedRegion(const PlannerParams& params, const Pose2& step, double duration_x,
+                            double duration) {
+  if (!IsFinite(step) || !(duration_x > 0.0) || !(duration > 0.0)) return step;
+  const Pose2 v{step.x / duration_x, step.y / (2.0 * duration), step.theta / (2.0 * duration)};
+  const Pose2 c = ClipToSpeedRegion(params, ClipToSpeedLimits(params, v));
+  return {c.x * duration_x, c.y * 2.0 * duration, c.theta * 2.0 * duration};
+}
+
 SupportLeg FirstSwingLeg(const RequestState& request, const Pose2& X_WR) {
   Pose2 direction;
   switch (request.mode) {
@@ -218,11 +226,18 @@ StepPlan PlanStep(const PlannerParams& params, const RequestState& request, cons
       plan.step.y = Clamp(s.y, -params.max_step_sideways, params.max_step_sideways);
       plan.step.theta = Clamp(s.theta, -params.max_step_turn, params.max_step_turn);
       plan.step = ClipStepToRegion(params, plan.step);
+      if (params.step_list_speed_limit) {
+        plan.step = ClipStepToSpeedRegion(params, plan.step, in.duration_x, T);
+      }
       plan.step_consumed = true;
     }
     plan.duration = StepDuration(params, T, plan.step);
-    state->speed = FiniteOrZero(
-        {plan.step.x / in.duration_x, plan.step.y / (2.0 * T), plan.step.theta / (2.0 * T)});
+    // the speed a later speed request or target accelerates from: the list's last step as a
+    // speed, but never outside the speed region (a list's step may be larger than a speed
+    // request's: the robot would go on walking faster than any request, issue 11's soak)
+    state->speed = FiniteOrZero(ClipToSpeedRegion(
+        params, ClipToSpeedLimits(params, {plan.step.x / in.duration_x, plan.step.y / (2.0 * T),
+                                           plan.step.theta / (2.0 * T)})));
     return plan;
   }
 

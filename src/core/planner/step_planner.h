@@ -100,6 +100,16 @@ Pose2 ClipToSpeedRegion(const PlannerParams& params, const Pose2& speed);
 /// lists keep the per-axis clamp of PlanStep, as before); apply after that clamp.
 Pose2 ClipStepToRegion(const PlannerParams& params, const Pose2& step);
 
+/// A step list's step as a speed: (s̄x / duration_x, s̄y / (2 duration), s̄θ / (2 duration)) (the
+/// sideways and turning steps are the outer foot's, every other phase), clipped by
+/// ClipToSpeedLimits and ClipToSpeedRegion and turned back into a step: a list walks no faster
+/// than a speed request may (planner.step_list_speed_limit, issue 11). A step inside the speed
+/// region is unchanged; a non-finite step or duration is returned as it is.
+/// @param duration_x the time the CoM takes over the step (StepInput::duration_x) [s]
+/// @param duration   single support duration T [s]
+Pose2 ClipStepToSpeedRegion(const PlannerParams& params, const Pose2& step, double duration_x,
+                            double duration);
+
 /// The speed in the walking frame Q for a speed v in the torso's heading: the translation turned
 /// by heading_lead times the turning step of a cycle (two phases), v_θ 2 T, the torso's mean lead
 /// over Q. Walking (v_x, v_y) in Q would walk it turned by that lead, to the right of the request

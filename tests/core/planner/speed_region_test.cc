@@ -138,5 +138,86 @@ TEST(SpeedRegionTest, StepListStepsAreClippedIntoTheStepRegion) {
   EXPECT_NEAR(plan.step.theta, s.theta / sum, 1e-12);
 }
 
+// After a step list the planner accelerates from the list's last step taken as a speed; a list's
+// step may be larger than any speed request (sideways 0.085 m is 0.17 m/s over the two phases of
+// 0.25 s, the limit 0.12): the stored speed is clipped into the speed region, so that a speed
+// request after the list starts inside it (soak seed 4, game time 517.1 s, doc/soak.md). On
+// 9480e30 the stored speed was (0.096, -0.17, -0.125).
+TEST(SpeedRegionTest, TheSpeedAfterAStepListIsInsideTheSpeedRegion) {
+  const PlannerParams q = Params(2.0);  // the ellipsoid, the default limits
+  RequestState request;
+  request.mode = WalkRequest::Mode::kSteps;
+  request.num_steps = 1;
+  request.steps[0] = {0.024, -0.085, -0.0627};  // the soak's list's last step
+  StepInput in;
+  in.next_support = SupportLeg::kRight;
+  in.duration = in.duration_x = 0.25;
+  PlannerState state;
+  const StepPlan plan = PlanStep(q, request, in, &state);
+  ASSERT_TRUE(plan.step_consumed);
+  EXPECT_DOUBLE_EQ(plan.step.y, -0.085);  // the list's step itself: as given (the step limits)
+  // the speed (0.096, -0.17, -0.125): ellipsoid norm sqrt(0.32^2 + 1.417^2 + 0.078^2) = 1.455
+  const double n = std::hypot(std::hypot(0.096 / 0.30, 0.17 / 0.12), 0.1254 / 1.6);
+  EXPECT_NEAR(state.speed.y, -0.17 / n, 1e-9);
+  EXPECT_NEAR(state.speed.x, 0.096 / n, 1e-9);
+  EXPECT_LE(
+      std::hypot(std::hypot(state.speed.x / 0.30, state.speed.y / 0.12), state.speed.theta / 1.6),
+      1.0 + 1e-12);
+  // a speed request then starts from there: the next sideways speed is within the limit
+  request.mode = WalkRequest::Mode::kSpeed;
+  request.speed = {0.024, 0.053, -0.13};
+  in.next_support = SupportLeg::kLeft;
+  PlanStep(q, request, in, &state);
+  EXPECT_LE(std::abs(state.speed.y), 0.12);
+}
+
+// planner.step_list_speed_limit: a list's step taken as a speed is clipped into the speed region
+// (the sideways and turning steps over two phases, the forward step over duration_x).
+TEST(SpeedRegionTest, StepListSpeedLimitClipsAListStepAsASpeed) {
+  PlannerParams q = Params(1.5);
+  q.max_speed_forward = 0.22;
+  q.max_speed_backward = 0.08;
+  q.max_turn_rate = 1.0;
+  // the soak's (-0.011, 0.070, 0.559) at T = 0.25: speed (-0.044, 0.14, 1.118)
+  const Pose2 s{-0.011, 0.070, 0.559};
+  const Pose2 c = ClipStepToSpeedRegion(q, s, 0.25, 0.25);
+  const Pose2 v{s.x / 0.25, s.y / 0.5, s.theta / 0.5};
+  // first the ellipsoid (norm of v), then the p = 1.5 region
+  const double n2 =
+      std::sqrt(std::pow(v.x / 0.08, 2) + std::pow(v.y / 0.12, 2) + std::pow(v.theta / 1.0, 2));
+  const Pose2 e{v.x / n2, v.y / n2, v.theta / n2};
+  const double n15 =
+      std::pow(std::pow(std::abs(e.x) / 0.08, 1.5) + std::pow(std::abs(e.y) / 0.12, 1.5) +
+                   std::pow(std::abs(e.theta) / 1.0, 1.5),
+               1.0 / 1.5);
+  EXPECT_NEAR(c.x, e.x / n15 * 0.25, 1e-9);
+  EXPECT_NEAR(c.y, e.y / n15 * 0.5, 1e-9);
+  EXPECT_NEAR(c.theta, e.theta / n15 * 0.5, 1e-9);
+  EXPECT_NEAR(c.theta / s.theta, c.y / s.y, 1e-12);  // along the step's own direction
+  // inside the region: unchanged
+  const Pose2 small{0.01, 0.01, 0.05};
+  const Pose2 u = ClipStepToSpeedRegion(q, small, 0.25, 0.25);
+  EXPECT_DOUBLE_EQ(u.x, small.x);
+  EXPECT_DOUBLE_EQ(u.y, small.y);
+  EXPECT_DOUBLE_EQ(u.theta, small.theta);
+  // PlanStep applies it with the key on only
+  RequestState request;
+  request.mode = WalkRequest::Mode::kSteps;
+  request.num_steps = 1;
+  request.steps[0] = s;
+  StepInput in;
+  in.next_support = SupportLeg::kLeft;  // leftward, counter-clockwise: the left foot
+  in.duration = in.duration_x = 0.25;
+  PlannerState state;
+  const StepPlan off = PlanStep(q, request, in, &state);
+  const Pose2 region = ClipStepToRegion(q, s);  // the step limits' region alone, as before
+  EXPECT_DOUBLE_EQ(off.step.theta, region.theta);
+  q.step_list_speed_limit = true;
+  const StepPlan on = PlanStep(q, request, in, &state);
+  const Pose2 both = ClipStepToSpeedRegion(q, region, 0.25, 0.25);
+  EXPECT_DOUBLE_EQ(on.step.theta, both.theta);
+  EXPECT_LT(std::abs(on.step.theta), 0.5 + 1e-9);  // at most the turn limit 1.0 rad/s x 0.5 s
+}
+
 }  // namespace
 }  // namespace lipmwalk::planner

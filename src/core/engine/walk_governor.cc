@@ -1,0 +1,59 @@
+#include "core/engine/walk_governor.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lipmwalk::engine {
+
+double GovernorInstability(const PlannerParams& params, const StabilityInput& in) noexcept {
+  if (!in.imu_valid || !std::isfinite(in.roll) || !std::isfinite(in.pitch) ||
+      !std::isfinite(in.pitch_held)) {
+    return 0.0;
+  }
+  const double tilt = std::hypot(in.roll, in.pitch - in.pitch_held);
+  const double span = params.governor_tilt_full - params.governor_tilt_start;
+  if (!(span > 0.0)) return tilt > params.governor_tilt_start ? 1.0 : 0.0;
+  return std::clamp((tilt - params.governor_tilt_start) / span, 0.0, 1.0);
+}
+
+void UpdateWalkGovernor(const PlannerParams& params, const StabilityInput& in, double dt,
+                        WalkGovernorState* state) noexcept {
+  const double min_scale = std::clamp(params.governor_min_scale, 0.0, 1.0);
+  if (!(min_scale < 1.0) || !(dt > 0.0) || !std::isfinite(dt)) {
+    if (!(min_scale < 1.0)) *state = WalkGovernorState{};
+    return;
+  }
+  const double u = GovernorInstability(params, in);
+  if (!std::isfinite(state->scale)) state->scale = 1.0;
+  if (u > 0.0) {
+    state->scale = std::min(state->scale, 1.0 - u * (1.0 - min_scale));
+    state->held_s = 0.0;
+    return;
+  }
+  state->held_s += dt;
+  if (state->held_s <= params.governor_hold) return;
+  const double rate = params.governor_recovery > 0.0 ? (1.0 - min_scale) / params.governor_recovery
+                                                     : 1.0 / dt;  // 0: back at once
+  state->scale = std::min(1.0, state->scale + rate * dt);
+}
+
+planner::RequestState GovernRequest(const WalkGovernorState& state,
+                                    const planner::RequestState& request) noexcept {
+  const double s = std::isfinite(state.scale) ? std::clamp(state.scale, 0.0, 1.0) : 1.0;
+  planner::RequestState governed = request;
+  if (s >= 1.0) return governed;
+  switch (request.mode) {
+    case WalkRequest::Mode::kSpeed:
+      governed.speed = {request.speed.x * s, request.speed.y * s, request.speed.theta * s};
+      break;
+    case WalkRequest::Mode::kTarget:
+      governed.target_speed_ratio = std::max(0.05, request.target_speed_ratio * s);
+      break;
+    case WalkRequest::Mode::kSteps:
+    case WalkRequest::Mode::kStand:
+      break;
+  }
+  return governed;
+}
+
+}  // namespace lipmwalk::engine
