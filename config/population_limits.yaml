@@ -18,6 +18,12 @@
 # 1-2, 3.0 simulated h): 2 falls (random:1 at 15 s, random:4), weak_knees none, its knees at most
 # 75.9 C; 10 mm from 60 to 74 C: 2 falls too, but weak_knees' knees still reached 82 C. Seeds 1-4
 # (6.0 simulated h): 9 falls, weak_knees 1 in 4 games (main 318aef7: 4 in 4, all with 82 C knees).
+# The walk governor and the step-list clip (soak11, doc/soak.md "Fifth round"): main 9480e30 with
+# this file fell 13 times in 6.0 simulated h (9 robots, seeds 1-4; 5 of them at one moment of seed
+# 4: step lists with turning steps of 0.5-0.7 rad); with the governor (the requested speed scaled
+# down to 0.25 while the torso tilts 0.10-0.20 rad) 3 falls; with the governor and the step lists
+# clipped into the speed region too 1 fall (random:4, seed 1); with pushes of 0.5-1.5 N s while
+# walking 3.98 falls per simulated hour (6 in 1.5 h, seed 1; main 12.6).
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
@@ -25,6 +31,8 @@ planner:
   max_turn_rate: 1.0
   speed_region_exponent: 1.5
   min_phase_duration_ratio: 0.95
+  governor_min_scale: 0.25
+  step_list_speed_limit: true
 observer:
   heat_relief_height: 0.015
   heat_relief_start_c: 50.0

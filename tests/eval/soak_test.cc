@@ -10,9 +10,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "config/params_yaml.h"
@@ -526,6 +528,74 @@ TEST(SoakGameTest, PopulationLimitsHoldAGridPointThatFellOnMain) {
       RandomRobot(1), GridTimeline(ReadSpeedLimits(o.draw_params), points[41]), 42, o);
   EXPECT_EQ(g.falls.size(), 0u);
   EXPECT_NEAR(g.simulated_s, kSoakSettleS + 2.0 * kGridHoldS, 0.013);
+}
+
+// Soak seed 4 (doc/soak.md, fifth round): a speed request, a 6-step list with turning steps of
+// -0.67, +0.47 and +0.57 rad, cut short after 1.4 s by a speed request, then a 3-step list; on
+// 9480e30 with config/population_limits.yaml five robots fell within 1.1 s of each other (game
+// time 518.9-520.0 s), rocking back and forth until they tipped backward. The same commands from
+// game time 512.1 s in a short segment (11.9 s, from standing, cold motors): the fall time in the
+// segment, NaN if the robot held.
+double Seed4StepListFall(const PopulationRobot& robot, const Params& params,
+                         std::uint64_t noise_seed) {
+  const Params d = DefaultParams();
+  SoakTimeline tl = DrawTimeline(ReadSpeedLimits(d), ReadStepLimits(d), 600.0, false, 4);
+  tl.duration_s = 522.0;
+  while (tl.commands.back().t >= tl.duration_s) tl.commands.pop_back();
+  const std::string yaml =
+      SegmentScenarioYaml(tl, 512.1, VariationYaml(robot), ParamsYaml(params), noise_seed);
+  sim::RunOptions ro;
+  ro.write_files = false;
+  const sim::RunResult r = sim::RunScenario(sim::ParseScenario(yaml, "seed4.yaml"), ro);
+  EXPECT_NEAR(r.duration_s, r.fell ? r.fall_time_s : 11.9, 0.02);
+  return r.fell ? r.fall_time_s : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The walk governor (src/core/engine/walk_governor.h, planner.governor_*) and the step-list clip
+// (planner.step_list_speed_limit) of config/population_limits.yaml: worn (noise seeds 4001, 4002)
+// and random:4 (4003) fall in that segment with main's overlay (on 9480e30 too, at the same
+// times: 8.69, 8.47 and 9.41 s) and hold it with the overlay of now (doc/soak.md, fifth round:
+// the governor alone held 12 of 12 such runs, the clip alone 6 of 12).
+TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
+  PopulationRobot worn;
+  worn.name = "worn";
+  worn.kind = "profile";
+  const Params on = PopulationLimitsParams();
+  ASSERT_LT(on.planner.governor_min_scale, 1.0);
+  ASSERT_TRUE(on.planner.step_list_speed_limit);
+  Params off = on;  // main's overlay: neither the governor nor the step-list clip
+  off.planner.governor_min_scale = 1.0;
+  off.planner.step_list_speed_limit = false;
+  const struct {
+    PopulationRobot robot;
+    std::uint64_t seed;
+  } cases[] = {{worn, 4001}, {worn, 4002}, {RandomRobot(4), 4003}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.robot.name + " noise seed " + std::to_string(c.seed));
+    EXPECT_FALSE(std::isnan(Seed4StepListFall(c.robot, off, c.seed)));  // the fall, reproduced
+    const double t = Seed4StepListFall(c.robot, on, c.seed);
+    EXPECT_TRUE(std::isnan(t)) << "fell at " << t << " s";
+  }
+}
+
+// --first-seed: RunSoak plays seeds first_seed..first_seed + seeds - 1, each the game its seed
+// gives alone (RunSoakGame).
+TEST(SoakGameTest, FirstSeedPlaysThoseSeedsGames) {
+  SoakOptions o;
+  o.params = DefaultParams();
+  o.draw_params = o.params;
+  o.minutes = 6.0 / 60.0;
+  o.seeds = 2;
+  o.first_seed = 3;
+  const SoakResult r = RunSoak({Nominal()}, o);
+  ASSERT_EQ(r.games.size(), 2u);
+  EXPECT_EQ(r.games[0].seed, 3u);
+  EXPECT_EQ(r.games[1].seed, 4u);
+  const SoakGameResult alone = RunSoakGame(Nominal(), 4, o);
+  EXPECT_EQ(r.games[1].cycles, alone.cycles);
+  EXPECT_DOUBLE_EQ(r.games[1].max_joint_temperature_c, alone.max_joint_temperature_c);
+  o.first_seed = 0;
+  EXPECT_THROW(RunSoak({Nominal()}, o), std::invalid_argument);
 }
 
 }  // namespace
