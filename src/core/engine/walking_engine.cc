@@ -947,7 +947,8 @@ struct WalkingEngine::Impl {
       in.first_step = p0.type == PhaseType::kStart;
       in.heading_lead = engine::MeanTorsoLead(NominalTurnWindow());
       in.duration = in.duration_x = NominalDuration();
-      const planner::StepPlan plan = planner::PlanStep(params.planner, request, in, &state);
+      const planner::StepPlan plan =
+          planner::PlanStep(params.planner, engine::GovernRequest(governor, request), in, &state);
       feet1.next_step = plan.stop ? Pose2{} : plan.step;
     }
     out->odometry_next_step_end = Compose(X_WQ1, engine::CalcRobotFrameInEndFrame(feet1, 1.0));
