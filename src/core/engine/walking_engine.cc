@@ -19,6 +19,7 @@
 #include "core/engine/sense.h"
 #include "core/engine/stability.h"
 #include "core/engine/swing_trajectory.h"
+#include "core/engine/walk_governor.h"
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
 #include "core/observer/orientation_filter.h"
@@ -140,6 +141,7 @@ struct WalkingEngine::Impl {
     push_gate = engine::PushGateState{};
     com_offset = observer::ComOffsetState{};
     heat_relief = observer::HeatReliefState{};
+    governor = engine::WalkGovernorState{};
     planned_duration = 0.0;
     duration_ratio = observer::RatioEstimate{};
     step_ratio_x = observer::RatioEstimate{};
@@ -364,7 +366,8 @@ struct WalkingEngine::Impl {
       in.duration = duration * duration_ratio_y.ratio;
       duration_used = duration;
       in.duration_x = duration_x * duration_ratio.ratio / step_ratio_x.ratio;
-      plan = planner::PlanStep(params.planner, request, in, &planner);
+      plan =
+          planner::PlanStep(params.planner, engine::GovernRequest(governor, request), in, &planner);
       // the lateral amplitude always comes from the nominal duration (and the step size)
       const double amplitude_duration =
           planner::StepDuration(params.planner, NominalDuration(), plan.step);
@@ -1095,9 +1098,9 @@ struct WalkingEngine::Impl {
 
   // The rest of the output: the walk state, the in-sync phase's progress u, the stability class
   // (stability.h: the torso's tilt and the CoM's error), whether another motion may take over,
-  // the in-sync pendulum's debug values, the sensor fault bits and the planning failures. Writes
-  // *out.
-  void WriteStatus(const Sensed& s, double u, MotionOutput* out) const {
+  // the in-sync pendulum's debug values, the sensor fault bits and the planning failures; the walk
+  // governor learns from the same balance input. Writes *out, governor.
+  void WriteStatus(const Sensed& s, double u, MotionOutput* out) {
     WalkDebug& debug = out->debug;
     out->state = walk_state;
     out->phase = u;
@@ -1110,6 +1113,10 @@ struct WalkingEngine::Impl {
     balance.com_error = Eigen::Vector2d(debug.com_measured[0] - debug.com_expected[0],
                                         debug.com_measured[1] - debug.com_expected[1]);
     out->stability = engine::ClassifyStability(balance);
+    // the walk governor (walk_governor.h): the closed loop slows the walk while the torso tilts
+    if (params.observer.enabled) {
+      engine::UpdateWalkGovernor(params.planner, balance, params.cycle_time, &governor);
+    }
     out->leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
     if (queue.count > 0) {
       const engine::PhaseSlot& s0 = queue.slot[0];
@@ -1227,7 +1234,8 @@ struct WalkingEngine::Impl {
       in.first_step = p0.type == PhaseType::kStart;
       in.heading_lead = engine::MeanTorsoLead(NominalTurnWindow());
       in.duration = in.duration_x = NominalDuration();
-      const planner::StepPlan plan = planner::PlanStep(params.planner, request, in, &state);
+      const planner::StepPlan plan =
+          planner::PlanStep(params.planner, engine::GovernRequest(governor, request), in, &state);
       feet1.next_step = plan.stop ? Pose2{} : plan.step;
     }
     out->odometry_next_step_end = Compose(X_WQ1, engine::CalcRobotFrameInEndFrame(feet1, 1.0));
@@ -1291,6 +1299,7 @@ struct WalkingEngine::Impl {
   engine::PushGateState push_gate;           // a push is not an offset: the slow estimates hold
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
   observer::HeatReliefState heat_relief;     // the slow loop's stance raise for hot knees
+  engine::WalkGovernorState governor;        // the walk governor's speed scale (walk_governor.h)
   observer::RatioEstimate duration_ratio;    // executed / planned single support duration
   observer::RatioEstimate step_ratio_x;      // measured / commanded forward step
   observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step
