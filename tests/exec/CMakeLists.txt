@@ -1,6 +1,6 @@
 # Executor tests. The job and result files' round trip and the options (unit); the executors on
 # short simulator runs: local threads, job files, GNU parallel over `-S :`, and a real one-node
-# Slurm that the test starts when it can (label sim).
+# Slurm that the test starts (label sim; registered where Slurm can start, below).
 lipmwalk_add_test(NAME job_file_test SOURCES job_file_test.cc LIBS lipmwalk_exec)
 lipmwalk_add_test(NAME exec_options_test SOURCES exec_options_test.cc LIBS lipmwalk_exec)
 lipmwalk_add_test(NAME progress_test SOURCES progress_test.cc LIBS lipmwalk_exec LABELS unit)
@@ -8,7 +8,26 @@ lipmwalk_add_test(NAME progress_test SOURCES progress_test.cc LIBS lipmwalk_exec
 if(EXISTS /usr/include/CLI/CLI.hpp)
   lipmwalk_add_test(NAME exec_cli11_test SOURCES exec_cli11_test.cc LIBS lipmwalk_exec)
 endif()
-foreach(_t executor_test slurm_test)
+# slurm_test starts a real one-node Slurm and fails when it cannot; it is registered where one can
+# start: the Debian packages slurm-wlm and munge installed (scripts/install-deps) and the tests run
+# as root (slurmd must be root to start jobs), as in CI.
+set(_exec_tests executor_test)
+set(_slurm_missing "")
+foreach(_p munged mungekey slurmctld slurmd sbatch sinfo squeue)
+  find_program(LIPMWALK_${_p}_PROGRAM ${_p} PATHS /usr/sbin /sbin)
+  if(NOT LIPMWALK_${_p}_PROGRAM)
+    list(APPEND _slurm_missing ${_p})
+  endif()
+endforeach()
+execute_process(COMMAND id -u OUTPUT_VARIABLE _uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(_slurm_missing)
+  message(STATUS "slurm_test not registered: ${_slurm_missing} not found (scripts/install-deps)")
+elseif(NOT _uid STREQUAL "0")
+  message(STATUS "slurm_test not registered: it must run as root (slurmd starts the jobs)")
+else()
+  list(APPEND _exec_tests slurm_test)
+endif()
+foreach(_t ${_exec_tests})
   lipmwalk_add_test(NAME ${_t} SOURCES ${_t}.cc LIBS lipmwalk_exec lipmwalk_tune LABELS sim)
   target_compile_definitions(${_t} PRIVATE LIPMWALK_JOB_WORKER="$<TARGET_FILE:lipmwalk-job>")
   add_dependencies(${_t} lipmwalk-job)

@@ -95,14 +95,14 @@ inline std::string Tail(const std::string& path) {
 // The daemons stop when the object goes.
 struct LocalSlurm {
   std::string Start() {
-    if (::geteuid() != 0) return std::string("skipped: slurmd must run as root to start jobs");
+    if (::geteuid() != 0) return std::string("slurmd must run as root to start jobs");
     const std::string munged = Find("munged"), mungekey = Find("mungekey"),
                       slurmctld = Find("slurmctld"), slurmd = Find("slurmd"),
                       sbatch = Find("sbatch"), sinfo = Find("sinfo");
     if (munged.empty() || mungekey.empty() || slurmctld.empty() || slurmd.empty() ||
         sbatch.empty() || sinfo.empty()) {
       return std::string(
-          "skipped: munged, mungekey, slurmctld, slurmd, sbatch or sinfo not found "
+          "munged, mungekey, slurmctld, slurmd, sbatch or sinfo not found "
           "(Debian packages slurm-wlm and munge; scripts/install-deps)");
     }
     char host[256] = {};
@@ -113,7 +113,7 @@ struct LocalSlurm {
                              fs::perms::others_read | fs::perms::others_exec);
     const std::string key = dir + "/munge.key", socket = dir + "/munge.sock";
     if (RunProcess({mungekey, "--create", "--keyfile=" + key}, dir + "/mungekey.log", 30.0) != 0) {
-      return "skipped: mungekey failed: " + Tail(dir + "/mungekey.log");
+      return "mungekey failed: " + Tail(dir + "/mungekey.log");
     }
     // ports from the process id: two tests on one machine do not collide
     const int port = 21000 + static_cast<int>(::getpid() % 4000) * 2;
@@ -153,15 +153,14 @@ struct LocalSlurm {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     if (!fs::exists(socket)) {
-      return "skipped: munged did not start: " + Tail(dir + "/munged.log") +
-             Tail(dir + "/munged.out");
+      return "munged did not start: " + Tail(dir + "/munged.log") + Tail(dir + "/munged.out");
     }
     ctld = std::make_unique<Daemon>(std::vector<std::string>{slurmctld, "-D", "-i", "-f", conf},
                                     dir + "/slurmctld.out");
     node = std::make_unique<Daemon>(std::vector<std::string>{slurmd, "-D", "-f", conf, "-N", host},
                                     dir + "/slurmd.out");
     if (!WaitFor({sinfo, "-h", "-N", "-o", "%T"}, dir + "/sinfo.log", "idle", 60.0)) {
-      return "skipped: the node did not come up idle within 60 s; slurmctld: " +
+      return "the node did not come up idle within 60 s; slurmctld: " +
              Tail(dir + "/slurmctld.log") + Tail(dir + "/slurmctld.out") +
              "\nslurmd: " + Tail(dir + "/slurmd.log") + Tail(dir + "/slurmd.out");
     }

@@ -1,8 +1,9 @@
 // The Slurm executor against a real one-node Slurm that the test starts itself: a munge key and a
 // slurm.conf for this host in a temporary folder, munged, slurmctld and slurmd as foreground
 // processes the test owns (killed at the end, whatever happens), then the study of
-// executor_test through `sbatch --parsable --array`. Skipped, with the reason, where it cannot
-// start (not root, the Debian packages slurm-wlm and munge missing, the daemons not coming up).
+// executor_test through `sbatch --parsable --array`. A Slurm that does not start is a failure,
+// with the reason; CMake registers the test only where one can (root, the Debian packages
+// slurm-wlm and munge installed: tests/exec/CMakeLists.txt).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -34,7 +35,7 @@ using namespace lipmwalk::exec::testing;  // NOLINT: the local Slurm of local_sl
 
 GTEST_TEST(SlurmTest, AJobArrayOnAOneNodeSlurmGivesTheThreadPoolsOutcomes) {
   LocalSlurm slurm;
-  if (const std::string why = slurm.Start(); !why.empty()) GTEST_SKIP() << why;
+  ASSERT_EQ(slurm.Start(), "") << "the one-node Slurm did not start";
   const std::string& dir = slurm.dir;
   std::vector<eval::RunSpec> specs = {Walk("a", 0.1, 1), Walk("b", 0.15, 2), Walk("c", 0.05, 3)};
   specs[1].window_from_s = 1.0;
@@ -102,7 +103,7 @@ GTEST_TEST(SlurmTest, AJobArrayOnAOneNodeSlurmGivesTheThreadPoolsOutcomes) {
 // 32 s): runs done after 4 s were collected after 10 s, after 11 s after 42 s (doc/cluster.md).
 GTEST_TEST(SlurmTest, TheExecutorReturnsWithinSecondsOfItsArraysLastResult) {
   LocalSlurm slurm;
-  if (const std::string why = slurm.Start(); !why.empty()) GTEST_SKIP() << why;
+  ASSERT_EQ(slurm.Start(), "") << "the one-node Slurm did not start";
   const std::string& dir = slurm.dir;
   // a worker that takes 3 s longer: the results come after sbatch's first poll (2 s)
   const std::string worker = dir + "/slow_worker.sh";
