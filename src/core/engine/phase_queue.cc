@@ -133,13 +133,7 @@ void KeepDurationFloor(const pendulum::StepPlanParams& pp, const PhaseSlot& slot
   if (!(span < floor)) return;
   const double t_e = cur.t_b + floor;
   if (!(t_e > cur.t)) return;
-  pendulum::SupportChangeTimingInput in;
-  in.k = cur.k.y();
-  in.x0 = cur.x0.y();
-  in.r = cur.r.y();
-  in.k_next = plan->next.k.y();
-  in.x0_next = plan->next.x0.y();
-  in.r_next = plan->next.r.y();
+  const pendulum::SupportChangeTimingInput in = pendulum::LateralTimingInput(cur, plan->next);
   const double s_y = pendulum::CalcStepForSupportChange(in, t_e, nullptr);
   if (!std::isfinite(s_y) || s_y == 0.0) return;
   StepPlanRequest longer = request;

@@ -798,13 +798,7 @@ struct WalkingEngine::Impl {
     const double left_before = before.t_e - before.t;
     const double left_now = p0.t_e - p0.t;
     const double t_e = p0.t + left_now + lambda * (left_before - left_now);
-    pendulum::SupportChangeTimingInput in;
-    in.k = p0.k.y();
-    in.x0 = p0.x0.y();
-    in.r = p0.r.y();
-    in.k_next = p1.k.y();
-    in.x0_next = p1.x0.y();
-    in.r_next = p1.r.y();
+    const pendulum::SupportChangeTimingInput in = pendulum::LateralTimingInput(p0, p1);
     const double planned = refit_only.slot[1].pendulum.s.y();
     const double s_y = std::clamp(pendulum::CalcStepForSupportChange(in, t_e, nullptr),
                                   planned - widening, planned + widening);

@@ -18,6 +18,18 @@ const char* PhaseTypeName(PhaseType type) noexcept {
   return "unknown";
 }
 
+SupportChangeTimingInput LateralTimingInput(const PendulumPhase& current,
+                                            const PendulumPhase& next) noexcept {
+  SupportChangeTimingInput in;
+  in.k = current.k.y();
+  in.x0 = current.x0.y();
+  in.r = current.r.y();
+  in.k_next = next.k.y();
+  in.x0_next = next.x0.y();
+  in.r_next = next.r.y();
+  return in;
+}
+
 ComState CalcComState(const PendulumPhase& phase, double t) noexcept {
   ComState com;
   for (int axis = 0; axis < 2; ++axis) {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "core/pendulum/support_change_timing.h"
 #include "lipmwalk/types.h"
 
 namespace lipmwalk::pendulum {
@@ -96,5 +97,12 @@ bool Seek(double dt, const PendulumPhase& next, PendulumPhase* current) noexcept
 /// Graf & Röfer 2011, eq. (21).
 ComState PredictCom(const PendulumPhase& current, const PendulumPhase& next,
                     double lookahead) noexcept;
+
+/// The lateral pendulums of `current` and `next` as Algorithm 1's input (k, (x0)_y, r_y of each);
+/// the step s̄_y and the guess of t_e are left 0 for the caller, who either sets them
+/// (CalcSupportChangeTiming) or asks for the step that ends the phase at a given t_e
+/// (CalcStepForSupportChange).
+SupportChangeTimingInput LateralTimingInput(const PendulumPhase& current,
+                                            const PendulumPhase& next) noexcept;
 
 }  // namespace lipmwalk::pendulum

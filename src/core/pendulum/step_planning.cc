@@ -89,13 +89,7 @@ StepPlan PlanStep(const StepPlanParams& params, const PendulumPhase& current, do
   next.x0 = {0.0, stop ? -next.r.y() : -SideOf(next.support) * CalcAmplitudeY(params)};
 
   // y: Algorithm 1 for t_e and t̄_b
-  SupportChangeTimingInput timing_in;
-  timing_in.k = current.k.y();
-  timing_in.x0 = current.x0.y();
-  timing_in.r = current.r.y();
-  timing_in.k_next = next.k.y();
-  timing_in.x0_next = next.x0.y();
-  timing_in.r_next = next.r.y();
+  SupportChangeTimingInput timing_in = LateralTimingInput(current, next);
   timing_in.s_next = request.s.y();
   timing_in.t_e_guess = GuessSupportChangeTime(timing_in);
   plan.timing = CalcSupportChangeTiming(timing_in, timing);

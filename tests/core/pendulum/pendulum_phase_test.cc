@@ -85,6 +85,32 @@ GTEST_TEST(PendulumPhaseTest, SeekAdvancesAndHandsOverAtTheSupportChange) {
 
 // Eq. (21) equals seeking the phase forward by the look-ahead, on both sides of t_e: the CoM of
 // the phase reached, converted into the current Q by adding s̄ when it is the next one.
+// Algorithm 1's input from two planned phases: each walk phase's own support change t_e, put back
+// into eq. (4) with that input, gives the step the planner chose for the next phase.
+GTEST_TEST(PendulumPhaseTest, LateralTimingInputReproducesThePlannedStep) {
+  const std::vector<PendulumPhase> walk = PlanWalk(4, 0.05);
+  int checked = 0;
+  for (size_t i = 1; i + 1 < walk.size(); ++i) {
+    const PendulumPhase& cur = walk[i];
+    const PendulumPhase& next = walk[i + 1];
+    if (cur.type != PhaseType::kWalk || next.type != PhaseType::kWalk) continue;
+    const SupportChangeTimingInput in = LateralTimingInput(cur, next);
+    EXPECT_EQ(in.k, cur.k.y());
+    EXPECT_EQ(in.x0, cur.x0.y());
+    EXPECT_EQ(in.r, cur.r.y());
+    EXPECT_EQ(in.k_next, next.k.y());
+    EXPECT_EQ(in.x0_next, next.x0.y());
+    EXPECT_EQ(in.r_next, next.r.y());
+    EXPECT_EQ(in.s_next, 0.0);
+    EXPECT_EQ(in.t_e_guess, 0.0);
+    double t_b_next = 0.0;
+    EXPECT_NEAR(CalcStepForSupportChange(in, cur.t_e, &t_b_next), next.s.y(), 1e-4) << i;
+    EXPECT_NEAR(t_b_next, next.t_b, 1e-3) << i;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
 GTEST_TEST(PendulumPhaseTest, PredictionEqualsSeekingForward) {
   const std::vector<PendulumPhase> walk = PlanWalk(3, 0.04);
   int before = 0, after = 0;
