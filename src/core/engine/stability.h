@@ -38,6 +38,10 @@ struct StabilityInput {
 };
 
 /// The classification of the file comment.
+/// The torso's tilt away from the posture the gait holds, hypot(roll, pitch - pitch_held) [rad];
+/// NaN (unknown) without a valid, finite IMU angle.
+double TorsoTilt(const StabilityInput& in) noexcept;
+
 Stability ClassifyStability(const StabilityInput& in) noexcept;
 
 }  // namespace lipmwalk::engine

@@ -6,11 +6,8 @@
 namespace lipmwalk::engine {
 
 double GovernorInstability(const PlannerParams& params, const StabilityInput& in) noexcept {
-  if (!in.imu_valid || !std::isfinite(in.roll) || !std::isfinite(in.pitch) ||
-      !std::isfinite(in.pitch_held)) {
-    return 0.0;
-  }
-  const double tilt = std::hypot(in.roll, in.pitch - in.pitch_held);
+  const double tilt = TorsoTilt(in);
+  if (!std::isfinite(tilt)) return 0.0;
   const double span = params.governor_tilt_full - params.governor_tilt_start;
   if (!(span > 0.0)) return tilt > params.governor_tilt_start ? 1.0 : 0.0;
   return std::clamp((tilt - params.governor_tilt_start) / span, 0.0, 1.0);
@@ -47,7 +44,8 @@ planner::RequestState GovernRequest(const WalkGovernorState& state,
       governed.speed = {request.speed.x * s, request.speed.y * s, request.speed.theta * s};
       break;
     case WalkRequest::Mode::kTarget:
-      governed.target_speed_ratio = std::max(0.05, request.target_speed_ratio * s);
+      governed.target_speed_ratio =
+          std::max(planner::kMinTargetSpeedRatio, request.target_speed_ratio * s);
       break;
     case WalkRequest::Mode::kSteps:
     case WalkRequest::Mode::kStand:

@@ -44,7 +44,7 @@ void UpdateWalkGovernor(const PlannerParams& params, const StabilityInput& in, d
                         WalkGovernorState* state) noexcept;
 
 /// The request with the scale applied: a speed request's speed and a target's speed ratio times
-/// s (the ratio not below 0.05, LatchRequest's floor); other modes unchanged.
+/// s (the ratio not below kMinTargetSpeedRatio, LatchRequest's floor); other modes unchanged.
 planner::RequestState GovernRequest(const WalkGovernorState& state,
                                     const planner::RequestState& request) noexcept;
 

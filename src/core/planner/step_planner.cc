@@ -64,7 +64,7 @@ void LatchRequest(const WalkRequest& request, const Pose2& X_WR, RequestState* s
         if (IsFinite(X_WG)) state->X_WG = update ? UpdateTargetGoal(state->X_WG, X_WG) : X_WG;
         state->latched_target = request.target;
       }
-      state->target_speed_ratio = Clamp(request.target_speed_ratio, 0.05, 1.0);
+      state->target_speed_ratio = Clamp(request.target_speed_ratio, kMinTargetSpeedRatio, 1.0);
       break;
     case WalkRequest::Mode::kSteps: {
       const int n = std::clamp(request.num_steps, 0, kMaxRequestedSteps);

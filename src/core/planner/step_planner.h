@@ -21,6 +21,10 @@
 
 namespace lipmwalk::planner {
 
+/// The smallest speed ratio of a target walk (WalkRequest::target_speed_ratio is clamped to
+/// [this, 1]): a target is always approached.
+inline constexpr double kMinTargetSpeedRatio = 0.05;
+
 /// The walk request as the planner keeps it: targets and step lists latched in the odometry
 /// frame W when first seen (see WalkRequest).
 struct RequestState {
