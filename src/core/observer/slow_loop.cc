@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/planner/step_planner.h"
+
 namespace lipmwalk::observer {
 
 void UpdateComOffset(const Eigen::Vector2d& residual, double dt, double tau, double max_offset,
@@ -73,10 +75,10 @@ double CapRhythmFactor(double factor, double nominal_duration, const Pose2& plan
                 larger(planned_speed.y, requested_speed.y),
                 larger(planned_speed.theta, requested_speed.theta)};
   if (std::abs(v.theta) > kRhythmMaxTurnRate) return 1.0;
-  const double T = nominal_duration;
-  bound(std::abs(v.x) * T, v.x >= 0.0 ? limits.max_step_forward : limits.max_step_backward);
-  bound(2.0 * std::abs(v.y) * T, limits.max_step_sideways);
-  bound(2.0 * std::abs(v.theta) * T, limits.max_step_turn);
+  const Pose2 step = planner::StepOfSpeed(v, nominal_duration, nominal_duration);
+  bound(std::abs(step.x), v.x >= 0.0 ? limits.max_step_forward : limits.max_step_backward);
+  bound(std::abs(step.y), limits.max_step_sideways);
+  bound(std::abs(step.theta), limits.max_step_turn);
   return std::max(1.0, cap);
 }
 

@@ -172,12 +172,19 @@ Pose2 ClipStepToRegion(const PlannerParams& params, const Pose2& step) {
                               params.max_step_sideways, params.max_step_turn, p);
 }
 
+Pose2 StepOfSpeed(const Pose2& v, double duration_x, double duration) {
+  return {v.x * duration_x, v.y * 2.0 * duration, v.theta * 2.0 * duration};
+}
+
+Pose2 SpeedOfStep(const Pose2& step, double duration_x, double duration) {
+  return {step.x / duration_x, step.y / (2.0 * duration), step.theta / (2.0 * duration)};
+}
+
 Pose2 ClipStepToSpeedRegion(const PlannerParams& params, const Pose2& step, double duration_x,
                             double duration) {
   if (!IsFinite(step) || !(duration_x > 0.0) || !(duration > 0.0)) return step;
-  const Pose2 v{step.x / duration_x, step.y / (2.0 * duration), step.theta / (2.0 * duration)};
-  const Pose2 c = ClipToSpeedRegion(params, ClipToSpeedLimits(params, v));
-  return {c.x * duration_x, c.y * 2.0 * duration, c.theta * 2.0 * duration};
+  const Pose2 v = SpeedOfStep(step, duration_x, duration);
+  return StepOfSpeed(ClipToSpeedRegion(params, ClipToSpeedLimits(params, v)), duration_x, duration);
 }
 
 SupportLeg FirstSwingLeg(const RequestState& request, const Pose2& X_WR) {
@@ -236,8 +243,7 @@ StepPlan PlanStep(const PlannerParams& params, const RequestState& request, cons
     // speed, but never outside the speed region (a list's step may be larger than a speed
     // request's: the robot would go on walking faster than any request, issue 11's soak)
     state->speed = FiniteOrZero(ClipToSpeedRegion(
-        params, ClipToSpeedLimits(params, {plan.step.x / in.duration_x, plan.step.y / (2.0 * T),
-                                           plan.step.theta / (2.0 * T)})));
+        params, ClipToSpeedLimits(params, SpeedOfStep(plan.step, in.duration_x, T))));
     return plan;
   }
 

@@ -104,6 +104,14 @@ Pose2 ClipToSpeedRegion(const PlannerParams& params, const Pose2& speed);
 /// lists keep the per-axis clamp of PlanStep, as before); apply after that clamp.
 Pose2 ClipStepToRegion(const PlannerParams& params, const Pose2& step);
 
+/// The planner's step for a speed v: (vx duration_x, vy 2 duration, vθ 2 duration). The sideways
+/// and turning steps are the outer foot's, every other phase; the forward step is the CoM's over
+/// duration_x. [m, m, rad] for [m/s, m/s, rad/s] and durations [s].
+Pose2 StepOfSpeed(const Pose2& v, double duration_x, double duration);
+
+/// The inverse of StepOfSpeed: (s̄x / duration_x, s̄y / (2 duration), s̄θ / (2 duration)).
+Pose2 SpeedOfStep(const Pose2& step, double duration_x, double duration);
+
 /// A step list's step as a speed: (s̄x / duration_x, s̄y / (2 duration), s̄θ / (2 duration)) (the
 /// sideways and turning steps are the outer foot's, every other phase), clipped by
 /// ClipToSpeedLimits and ClipToSpeedRegion and turned back into a step: a list walks no faster

@@ -219,5 +219,19 @@ TEST(SpeedRegionTest, StepListSpeedLimitClipsAListStepAsASpeed) {
   EXPECT_LT(std::abs(on.step.theta), 0.5 + 1e-9);  // at most the turn limit 1.0 rad/s x 0.5 s
 }
 
+// The speed-step convention: the forward step over duration_x, the sideways and turning steps the
+// outer foot's over two phases; SpeedOfStep inverts StepOfSpeed.
+TEST(SpeedRegionTest, StepOfSpeedAndItsInverse) {
+  const Pose2 v{0.2, -0.1, 0.5};
+  const Pose2 s = StepOfSpeed(v, 0.3, 0.25);
+  EXPECT_DOUBLE_EQ(s.x, 0.06);
+  EXPECT_DOUBLE_EQ(s.y, -0.05);
+  EXPECT_DOUBLE_EQ(s.theta, 0.25);
+  const Pose2 back = SpeedOfStep(s, 0.3, 0.25);
+  EXPECT_DOUBLE_EQ(back.x, v.x);
+  EXPECT_DOUBLE_EQ(back.y, v.y);
+  EXPECT_DOUBLE_EQ(back.theta, v.theta);
+}
+
 }  // namespace
 }  // namespace lipmwalk::planner
