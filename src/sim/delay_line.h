@@ -23,6 +23,10 @@ class DelayLine {
     return out;
   }
 
+  /// The value the next Push returns, whatever it enters; nullptr for a delay of 0 (then it is the
+  /// value entered).
+  const T* Next() const { return buffer_.empty() ? nullptr : &buffer_[head_]; }
+
   /// Refills every slot with `value`.
   void Fill(const T& value) {
     for (T& slot : buffer_) slot = value;

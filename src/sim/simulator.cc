@@ -127,9 +127,10 @@ void Simulator::Reset(const JointArray& q, const LolaJointArray& stiffness) {
   thermal_.Reset();
   for (int j = 0; j < kNumLolaJoints; ++j) applied_.target[j] = q[j];
   applied_.stiffness = stiffness;
-  DecideGears();
+  DecideGears(applied_);
   mj_forward(m_.get(), d_.get());
   physics_steps_ = 0;
+  position_stages_ = 0;
   noise_ = SensorNoiseModel(options_.noise, options_.seed);
   // the state's acceleration-level readings, as after a physics step
   for (int k = 0; k < 3; ++k) accelerometer_[k] = d_->sensordata[ix_.accelerometer_adr + k];
@@ -147,11 +148,15 @@ void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffne
   gyro_cycle_mean_.fill(0.0);
   for (int i = 0; i < steps_per_cycle_; ++i) {
     // variation.extra_latency_s: the command reaches the servos this many physics steps later
-    const Command next = extra_line_.Push(cycle_command);
-    const bool changed = next.target != applied_.target || next.stiffness != applied_.stiffness;
-    applied_ = next;
-    // a new command may engage or free a gear: its armature belongs into this step's mass matrix
-    if (changed && has_backlash_ && DecideGears()) mj_step1(m_.get(), d_.get());
+    applied_ = extra_line_.Push(cycle_command);
+    // the gears' engagement and armature belong into this step's mass matrix (mj_step1). They
+    // were decided at the end of the last step for this step's command where the delay lines
+    // held it (UpcomingCommand); only an unforeseen command (no delay) decides them again here,
+    // with a second mj_step1 if an armature changed (before, 12-25 % more mj_step1 calls)
+    if (has_backlash_ && !(gears_command_ == applied_) && DecideGears(applied_)) {
+      mj_step1(m_.get(), d_.get());
+      ++position_stages_;
+    }
     // invariant: mj_step1 has run for the current state (kinematics, contacts, pos/vel sensors)
     ApplyServoTorques();
     ApplyPushes();
@@ -169,35 +174,48 @@ void Simulator::Step(const LolaJointArray& target, const LolaJointArray& stiffne
       for (int side = 0; side < 2; ++side) {
         feet_[side] = CalcFootContact(m_.get(), d_.get(), ix_, side);
       }
+      // motor heat over the cycle; the board derates the next cycle's current limit (before the
+      // gears are decided for the next cycle's first step, which that limit acts in)
+      LolaJointArray current_sq_mean{};
+      for (int j = 0; j < kNumLolaJoints; ++j) {
+        current_sq_mean[j] = current_sq_sum_[j] / steps_per_cycle_;
+        current_a_[j] = current_abs_sum_[j] / steps_per_cycle_;
+      }
+      thermal_.Step(current_sq_mean, options_.cycle_s);
     }
-    if (has_backlash_) DecideGears();
+    if (has_backlash_) {
+      const Command* upcoming = UpcomingCommand(i, cycle_command);
+      DecideGears(upcoming != nullptr ? *upcoming : applied_);
+    }
     mj_step1(m_.get(), d_.get());
+    ++position_stages_;
     for (int k = 0; k < 3; ++k) {
       gyro_cycle_mean_[k] += d_->sensordata[ix_.gyrometer_adr + k] / steps_per_cycle_;
     }
     ++physics_steps_;
   }
-  // motor heat over the cycle; the board derates the next cycle's current limit
-  LolaJointArray current_sq_mean{};
-  for (int j = 0; j < kNumLolaJoints; ++j) {
-    current_sq_mean[j] = current_sq_sum_[j] / steps_per_cycle_;
-    current_a_[j] = current_abs_sum_[j] / steps_per_cycle_;
-  }
-  thermal_.Step(current_sq_mean, options_.cycle_s);
   frame_ = sensor_line_.Push(Measure());
   // the frame is stamped when the controller receives it
   frame_.time = d_->time;
 }
 
-bool Simulator::DecideGears() {
+const Simulator::Command* Simulator::UpcomingCommand(int step_in_cycle,
+                                                     const Command& cycle_command) const {
+  if (extra_line_.delay() > 0) return extra_line_.Next();
+  if (step_in_cycle + 1 < steps_per_cycle_) return &cycle_command;
+  return actuator_line_.Next();  // the next cycle's command; nullptr without actuator delay
+}
+
+bool Simulator::DecideGears(const Command& command) {
+  gears_command_ = command;
   bool changed = false;
   for (int j = 0; j < kNumLolaJoints; ++j) {
     const ServoParams& p = servo_[j];
     if (ix_.actuator_id[j] < 0 || p.backlash <= 0.0) continue;
     const double q = d_->qpos[ix_.qpos_adr[j]], qd = d_->qvel[ix_.dof_adr[j]];
-    const double s = applied_.stiffness[j] * thermal_.stiffness_factor(j);
+    const double s = command.stiffness[j] * thermal_.stiffness_factor(j);
     const double tau =
-        ComputeServoTorque(p, applied_.target[j], s, q + p.encoder_offset, motor_[j].speed);
+        ComputeServoTorque(p, command.target[j], s, q + p.encoder_offset, motor_[j].speed);
     gear_edge_[j] = GearEngagedEdge(p, motor_[j], q, qd, tau, m_->opt.timestep);
     // the rotor's inertia is the joint's only while the gear is engaged
     const double armature = gear_edge_[j] != 0 ? p.armature : 0.0;

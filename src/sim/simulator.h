@@ -121,6 +121,9 @@ class Simulator {
   const LolaJointArray& applied_target() const { return applied_.target; }
   double time() const { return d_->time; }
   long physics_steps() const { return physics_steps_; }
+  /// MuJoCo position-and-velocity stages (mj_step1 / mj_forward) run since the last Reset (for
+  /// tests of the cost: one per physics step, where the gears' commands are foreseen).
+  long position_stages() const { return position_stages_; }
   int steps_per_cycle() const { return steps_per_cycle_; }
   const SimOptions& options() const { return options_; }
   /// The simulated (varied) robot's body data; never the engine's model.
@@ -149,11 +152,20 @@ class Simulator {
   struct Command {
     LolaJointArray target{};
     LolaJointArray stiffness{};
+    bool operator==(const Command& o) const {
+      return target == o.target && stiffness == o.stiffness;
+    }
   };
 
-  /// Sets each geared joint's engagement for the coming physics step, and its armature (which
-  /// mj_step1 puts into the mass matrix); returns whether an armature changed.
-  bool DecideGears();
+  /// Sets each geared joint's engagement for the coming physics step under `command`, and its
+  /// armature (which mj_step1 puts into the mass matrix); returns whether an armature changed.
+  /// Remembers the command (gears_command_).
+  bool DecideGears(const Command& command);
+  /// The command the coming physics step applies, where the delay lines already hold it: the
+  /// extra-latency line's next output, or (without extra latency) the cycle's command within the
+  /// cycle and the actuator line's next output after the cycle's last step; nullptr where it is
+  /// not known yet (no delay at all: the controller has not computed it).
+  const Command* UpcomingCommand(int step_in_cycle, const Command& cycle_command) const;
   /// The servo torques of one physics step (free motors advance inside their dead band).
   void ApplyServoTorques();
   /// After the physics step: motor sides follow their joints; copper loss accumulates.
@@ -170,8 +182,9 @@ class Simulator {
   std::array<ServoParams, kNumJoints> servo_{};
   bool has_backlash_ = false;
   std::array<MotorSide, kNumLolaJoints> motor_{};
-  std::array<int, kNumLolaJoints> gear_edge_{};          ///< GearEngagedEdge for the coming step
-  LolaJointArray motor_torque_{};                        ///< the motors' torque this step [N m]
+  std::array<int, kNumLolaJoints> gear_edge_{};  ///< GearEngagedEdge for the coming step
+  Command gears_command_;                        ///< the command gear_edge_ was decided under
+  LolaJointArray motor_torque_{};                ///< the motors' torque this step [N m]
   LolaJointArray current_sq_sum_{}, current_abs_sum_{};  ///< over the cycle's steps
   LolaJointArray current_a_{};
   ThermalModel thermal_;
@@ -190,6 +203,7 @@ class Simulator {
   std::array<double, 3> gyro_cycle_mean_{};
   std::vector<Push> pushes_;
   long physics_steps_ = 0;
+  long position_stages_ = 0;
 };
 
 }  // namespace lipmwalk::sim

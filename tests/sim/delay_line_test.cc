@@ -27,5 +27,19 @@ GTEST_TEST(DelayLineTest, FillRestartsTheLine) {
   EXPECT_EQ(line.Push(3), 1);
 }
 
+GTEST_TEST(DelayLineTest, NextIsWhatTheNextPushReturns) {
+  DelayLine<int> none(0, -1);
+  EXPECT_EQ(none.Next(), nullptr);  // a delay of 0 returns what it is given
+  for (int n = 1; n <= 4; ++n) {
+    DelayLine<int> line(n, -1);
+    for (int k = 0; k < 20; ++k) {
+      ASSERT_NE(line.Next(), nullptr);
+      const int next = *line.Next();
+      EXPECT_EQ(next, k >= n ? k - n : -1) << "delay " << n << " cycle " << k;
+      EXPECT_EQ(line.Push(k), next);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim

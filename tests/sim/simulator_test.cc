@@ -76,6 +76,51 @@ GTEST_TEST(SimulatorTest, ACommandShowsInTheFramesAfterTheActuatorAndSensorDelay
   }
 }
 
+// With gear play the gears' engagement (and so the armature in the mass matrix) is decided at the
+// end of a physics step for the command of the coming one, which the delay lines already hold:
+// one MuJoCo position stage (mj_step1) per physics step. A robot without actuator delay, fed the
+// same commands one cycle later by the caller, applies the same command at every physics step
+// but cannot foresee it at a cycle's start, and decides its gears again there (a second mj_step1
+// where an armature changed): the motion must be the same, at more cost. Not bit for bit: the
+// second mj_step1 after an armature change leaves rounding differences (1e-15 rad/s after 0.5 s
+// here, measured); 1e-9 (rad, rad/s, m) is far above those and far below any motion that matters
+// (an encoder step is 1.5e-3 rad).
+GTEST_TEST(SimulatorTest, ForeseenGearCommandsSaveThePositionStageAndKeepTheMotion) {
+  SimOptions foreseen;
+  foreseen.latency = LatencyOptions{1, 1};
+  for (const Joint j : kLeftLegJoints) foreseen.variation.backlash_rad[Index(j)] = 0.0244;
+  for (const Joint j : kRightLegJoints) {
+    if (j != Joint::kRHipYawPitch) foreseen.variation.backlash_rad[Index(j)] = 0.0244;
+  }
+  SimOptions unforeseen = foreseen;
+  unforeseen.latency = LatencyOptions{0, 1};
+  Standing a(foreseen), b(unforeseen);
+  LolaJointArray delayed = a.target;  // b's command: a's of the cycle before (the reset's first)
+  for (int k = 0; k < 120; ++k) {
+    // the leg pitch joints swing +-0.06 rad at 2 Hz: the servo torques change sign, the gears
+    // open and close
+    LolaJointArray target = a.target;
+    const double swing = 0.06 * std::sin(2.0 * M_PI * 2.0 * k * foreseen.cycle_s);
+    for (const Joint j : {Joint::kLHipPitch, Joint::kLKneePitch, Joint::kLAnklePitch,
+                          Joint::kRHipPitch, Joint::kRKneePitch, Joint::kRAnklePitch}) {
+      target[Index(j)] += swing;
+    }
+    a.sim.Step(target, a.stiffness);
+    b.sim.Step(delayed, b.stiffness);
+    delayed = target;
+  }
+  ASSERT_EQ(a.sim.physics_steps(), b.sim.physics_steps());
+  EXPECT_EQ(a.sim.position_stages(), a.sim.physics_steps());
+  // the unforeseen commands did change armatures at cycle starts (the case this test is about)
+  EXPECT_GT(b.sim.position_stages(), b.sim.physics_steps());
+  for (int i = 0; i < a.sim.model()->nq; ++i) {
+    EXPECT_NEAR(a.sim.data()->qpos[i], b.sim.data()->qpos[i], 1e-9) << "qpos " << i;
+  }
+  for (int i = 0; i < a.sim.model()->nv; ++i) {
+    EXPECT_NEAR(a.sim.data()->qvel[i], b.sim.data()->qvel[i], 1e-9) << "qvel " << i;
+  }
+}
+
 // With gravity off and the feet leaving the floor, only the push changes the robot's momentum:
 // M v_C = impulse.
 GTEST_TEST(SimulatorTest, APushChangesTheMomentumByItsImpulse) {
