@@ -125,6 +125,7 @@ reaction:                        # beyond the paper: the fast loop against pushe
   damping_pitch_gain: 0.0        # [rad s/rad] the push damping: while the push gate holds, the support ankle pitch gets this times the torso pitch rate (0 = off; doc/balance.md "The push damping")
   damping_roll_gain: 0.0         # [rad s/rad] the same for the support ankle roll and the torso roll rate
   damping_max: 0.15              # [rad] largest ankle offset of the push damping
+  turn_rate_share: 0.85          # [-] the HipYawPitch turn limit: the request's turn rate is clipped to this share of the largest rate the HipYawPitch turns within the swing's turn window (0 = off; engine/turn_limit.h, doc/balance.md "Why turning is not monotonic")
 
 stiffness:                       # the Nao's joint stiffness scale, 0..1
   legs: 0.9

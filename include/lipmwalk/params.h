@@ -288,6 +288,10 @@ struct ReactionParams {
   double damping_pitch_gain = 0.0;
   double damping_roll_gain = 0.0;  ///< [rad s/rad], see damping_pitch_gain
   double damping_max = 0.15;       ///< largest ankle offset of the push damping [rad]
+  /// The HipYawPitch turn limit (engine/turn_limit.h): the request's turn rate is clipped to
+  /// this share of the largest rate the HipYawPitch motor turns within the swing's turn window
+  /// (0 = off; doc/balance.md "Why turning is not monotonic").
+  double turn_rate_share = 0.85;
 };
 
 struct StiffnessParams {
@@ -471,6 +475,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("reaction.damping_pitch_gain", re.damping_pitch_gain, ParamRange{-1.0, 1.0}, "rad s/rad");
   visit("reaction.damping_roll_gain", re.damping_roll_gain, ParamRange{-1.0, 1.0}, "rad s/rad");
   visit("reaction.damping_max", re.damping_max, ParamRange{0.0, 0.5}, "rad");
+  visit("reaction.turn_rate_share", re.turn_rate_share, ParamRange{0.0, 1.5}, "-");
 
   auto& sf = p.stiffness;
   visit("stiffness.legs", sf.legs, ParamRange{0.0, 1.0}, "-");

@@ -19,6 +19,7 @@
 #include "core/engine/sense.h"
 #include "core/engine/stability.h"
 #include "core/engine/swing_trajectory.h"
+#include "core/engine/turn_limit.h"
 #include "core/engine/walk_governor.h"
 #include "core/observer/com_kalman.h"
 #include "core/observer/gyro_odometry.h"
@@ -535,14 +536,26 @@ struct WalkingEngine::Impl {
 
   // The request in force latched in the odometry frame (planner::LatchRequest), and walking
   // straight in the speed mode its heading held on the odometry's (heading_hold.h; closed loop
-  // only: open loop is the model alone, no gyro feedback). Reads request_in_force and the robot's
-  // frame (after Sense's standing turn); writes request, heading_hold.
+  // only: open loop is the model alone, no gyro feedback), the turn rate clipped to what the
+  // HipYawPitch turns (turn_limit.h, open and closed loop: a limit of the motor). Reads
+  // request_in_force and the robot's frame (after Sense's standing turn); writes request,
+  // heading_hold.
   void TakeRequest() {
     planner::LatchRequest(request_in_force, RobotFrame(), &request);
     request.speed.theta = odometry::HeadingHoldTurn(
         params.observer.enabled ? params.observer.heading_hold_gain : 0.0,
         request.mode == WalkRequest::Mode::kSpeed, walk_state != WalkState::kStanding,
         request.speed, RobotFrame().theta, &heading_hold);
+    // the turn rate the HipYawPitch walks (turn_limit.h; issue 12: asking for more turn never
+    // turns slower)
+    if (request.mode == WalkRequest::Mode::kSpeed && request.speed.theta != 0.0 &&
+        params.reaction.turn_rate_share > 0.0) {
+      const double hip_speed = max_joint_step[Index(Joint::kLHipYawPitch)] / params.cycle_time;
+      const double hip_rate =
+          engine::HipTurnRate(params.swing, hip_speed, 2.0 * std::cos(model.leg.hip_axis_tilt));
+      request.speed.theta =
+          engine::ClipTurnRate(request.speed.theta, params.reaction.turn_rate_share, hip_rate);
+    }
   }
 
   // Beyond the paper: the push gate (push_reaction.h), from the last cycle's deviation; true while
