@@ -578,6 +578,31 @@ TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
   }
 }
 
+// random:4's game of seed 1 with config/population_limits.yaml, the one fall left on main
+// ef11d20 without pushes over seeds 1-4 (doc/soak.md, sixth round): standing at 470.5 s of the
+// game, then (−0.076, 0.103, 0.13) from 472.1 s. The measured CoM runs forward (+0.2 m/s, the
+// torso pitched 5° forward) against the backward walk; the correction's pivot cap, narrowed on the
+// front side for a backward walk (observer.accelerating_pivot_cap, 5 mm), leaves system 9 only
+// longer forward steps (0.02 → 0.12 m in five steps), and the robot falls at 474.8 s of the game
+// (476.83 s of the segment, which starts 2 s earlier). With the narrowing only while the CoM
+// estimate moves along the walk (walking_engine.cc, CorrectionParams) the front side brakes with
+// its full 15 mm and the steps stay within ±0.02 m. The whole game from its start (the state the
+// robot falls from — hot knees, the bias estimate — is not reproduced by a segment from a fresh
+// stand: 8 of 8 noise seeds of such a segment held on main), about 13 s of CPU.
+TEST(SoakGameTest, Random4Seed1HoldsTheBackwardWalkWhoseCoMRunsForward) {
+  const Params d = DefaultParams();
+  SoakTimeline tl = DrawTimeline(ReadSpeedLimits(d), ReadStepLimits(d), 600.0, false, 1);
+  tl.duration_s = 477.0;  // 1.2 s past main's fall (game time 474.8 s)
+  while (tl.commands.back().t >= tl.duration_s) tl.commands.pop_back();
+  const std::string yaml = SegmentScenarioYaml(tl, 0.0, VariationYaml(RandomRobot(4)),
+                                               ParamsYaml(PopulationLimitsParams()), 1000);
+  sim::RunOptions ro;
+  ro.write_files = false;
+  const sim::RunResult r = sim::RunScenario(sim::ParseScenario(yaml, "random4_seed1.yaml"), ro);
+  EXPECT_FALSE(r.fell) << "fell at " << r.fall_time_s << " s of the segment";
+  EXPECT_NEAR(r.duration_s, 479.0, 0.02);
+}
+
 // --first-seed: RunSoak plays seeds first_seed..first_seed + seeds - 1, each the game its seed
 // gives alone (RunSoakGame).
 TEST(SoakGameTest, FirstSeedPlaysThoseSeedsGames) {

@@ -747,7 +747,7 @@ struct WalkingEngine::Impl {
   // rebuilt), and AdjustStep's trial.
   void Correct(const ComEstimate& est) {
     const engine::PhaseQueue saved = queue;
-    const Params& cp = CorrectionParams();
+    const Params& cp = CorrectionParams(est.x.velocity);
     RefitY(est.y);
     const Pose2 old_step = queue.slot[0].feet.next_step;
     const engine::PhaseQueue refit_only = queue;
@@ -761,10 +761,17 @@ struct WalkingEngine::Impl {
   // The parameters the correction plans with: the slow loop's pivot cap (walking forward
   // (backward) the balance cap on r_x is narrowed to observer.accelerating_pivot_cap on the side
   // that accelerates the CoM along the walk, a pivot behind (ahead of) the CoM's path; the braking
-  // side keeps the full cap). Reads planner.speed.
-  const Params& CorrectionParams() const {
+  // side keeps the full cap). Only while the CoM estimate moves along the walk too (v_x, the
+  // estimate's Q-frame velocity [m/s], beyond kPivotCapSpeed on the planned speed's side): a CoM
+  // running against the walk (random:4's forward runaway in a backward walk, doc/soak.md; a push
+  // from the front while walking forward) needs exactly the narrowed side to brake, and with it
+  // narrowed system 9 lengthens the steps instead, ever more (0.12 m steps for a backward request,
+  // then the fall). Reads planner.speed.
+  const Params& CorrectionParams(double v_x) const {
     const double vx = planner.speed.x;
-    return vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
+    if (vx > kPivotCapSpeed && v_x > kPivotCapSpeed) return params_forward;
+    if (vx < -kPivotCapSpeed && v_x < -kPivotCapSpeed) return params_backward;
+    return params;
   }
 
   // The y pendulum of the in-sync phase through the estimate (eqs. 17-20, pendulum_refit.h),
