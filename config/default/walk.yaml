@@ -71,6 +71,7 @@ planner:                         # walk request -> steps
   governor_hold: 0.5             # [s] the scale is held this long after the tilt is back below governor_tilt_start
   governor_recovery: 2.0         # [s] then it rises from governor_min_scale back to 1 over this time
   step_list_speed_limit: false  # beyond the paper: true = a step list's steps are clipped, as speeds, into the speed region too (not only into the step limits); false = as before (doc/soak.md)
+  governor_push_scale: 1.0       # [-] beyond the paper (walk governor): while the push gate holds (a push detected), the speed scale is at most this; 1 = off (doc/soak.md)
 
 observer:                        # paper section 3: CoM observer and pendulum correction
   enabled: true                  # false = open loop: the model alone (no correction, no gyro feedback); the measurement is only logged (observer.gyro_odometry stays on)

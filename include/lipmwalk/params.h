@@ -142,6 +142,10 @@ struct PlannerParams {
   /// into the speed region too (planner::ClipStepToSpeedRegion), not only into the step limits;
   /// 0 = the step limits alone (as before).
   bool step_list_speed_limit = false;
+  /// Beyond the paper (issue 11, the walk governor, doc/soak.md sixth round): while the push gate
+  /// holds (a push detected, engine::UpdatePushGate), the governor's speed scale is at most this;
+  /// then governor_hold and governor_recovery as for the tilt. 1 = off [-].
+  double governor_push_scale = 1.0;
 };
 
 /// Paper section 3: the centre of mass observer and the pendulum correction.
@@ -413,6 +417,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("planner.governor_hold", pl.governor_hold, ParamRange{0.0, 10.0}, "s");
   visit("planner.governor_recovery", pl.governor_recovery, ParamRange{0.0, 20.0}, "s");
   visit("planner.step_list_speed_limit", pl.step_list_speed_limit, ParamRange{0.0, 1.0}, "-");
+  visit("planner.governor_push_scale", pl.governor_push_scale, ParamRange{0.0, 1.0}, "-");
 
   auto& ob = p.observer;
   visit("observer.enabled", ob.enabled, ParamRange{0, 1}, "-");

@@ -14,22 +14,31 @@ double GovernorInstability(const PlannerParams& params, const StabilityInput& in
 }
 
 void UpdateWalkGovernor(const PlannerParams& params, const StabilityInput& in, double dt,
-                        WalkGovernorState* state) noexcept {
+                        WalkGovernorState* state, bool push) noexcept {
   const double min_scale = std::clamp(params.governor_min_scale, 0.0, 1.0);
-  if (!(min_scale < 1.0) || !(dt > 0.0) || !std::isfinite(dt)) {
-    if (!(min_scale < 1.0)) *state = WalkGovernorState{};
+  const double push_scale = std::isfinite(params.governor_push_scale)
+                                ? std::clamp(params.governor_push_scale, 0.0, 1.0)
+                                : 1.0;
+  const bool off = !(min_scale < 1.0) && !(push_scale < 1.0);
+  if (off || !(dt > 0.0) || !std::isfinite(dt)) {
+    if (off) *state = WalkGovernorState{};
     return;
   }
-  const double u = GovernorInstability(params, in);
+  const double u = min_scale < 1.0 ? GovernorInstability(params, in) : 0.0;
+  const bool pushed = push && push_scale < 1.0;
   if (!std::isfinite(state->scale)) state->scale = 1.0;
-  if (u > 0.0) {
-    state->scale = std::min(state->scale, 1.0 - u * (1.0 - min_scale));
+  if (u > 0.0 || pushed) {
+    double target = 1.0 - u * (1.0 - min_scale);
+    if (pushed) target = std::min(target, push_scale);
+    state->scale = std::min(state->scale, target);
     state->held_s = 0.0;
     return;
   }
   state->held_s += dt;
   if (state->held_s <= params.governor_hold) return;
-  const double rate = params.governor_recovery > 0.0 ? (1.0 - min_scale) / params.governor_recovery
+  // back from the lowest scale either source sets in governor_recovery
+  const double lowest = std::min(min_scale, push_scale);
+  const double rate = params.governor_recovery > 0.0 ? (1.0 - lowest) / params.governor_recovery
                                                      : 1.0 / dt;  // 0: back at once
   state->scale = std::min(1.0, state->scale + rate * dt);
 }

@@ -19,6 +19,12 @@
 // once (s = min(s, s_target)), is held for hold_s after the last cycle with u > 0, and then rises
 // by (1 − min_scale) dt / recovery_s per cycle (from min_scale back to 1 in recovery_s).
 //
+// A push (doc/soak.md, sixth round): while the push gate holds (the CoM's deviation beyond
+// reaction.gate_threshold(_x) and gate_hold after, engine::UpdatePushGate) s is at most
+// governor_push_scale, with the same hold and recovery after it: the walk slows after a push that
+// the tilt does not show yet (the tilt passes 0.10 rad only 1-4 s before a fall, if at all).
+// governor_push_scale = 1: off.
+//
 // The scale multiplies a speed request's speed and a target's speed ratio (GovernRequest); step
 // lists and the stand are not changed. The planner's acceleration limits still apply, so the
 // walk slows down over a few steps, never abruptly. min_scale = 1: off (no change at all).
@@ -38,10 +44,10 @@ struct WalkGovernorState {
 /// The instability u in [0, 1] of the file comment (0 without a valid, finite IMU tilt).
 double GovernorInstability(const PlannerParams& params, const StabilityInput& in) noexcept;
 
-/// One cycle of dt [s]: the scale s of the file comment. With governor_min_scale >= 1 the scale
-/// stays 1.
+/// One cycle of dt [s]: the scale s of the file comment; `push`: the push gate holds this cycle.
+/// With governor_min_scale >= 1 and governor_push_scale >= 1 the scale stays 1.
 void UpdateWalkGovernor(const PlannerParams& params, const StabilityInput& in, double dt,
-                        WalkGovernorState* state) noexcept;
+                        WalkGovernorState* state, bool push = false) noexcept;
 
 /// The request with the scale applied: a speed request's speed and a target's speed ratio times
 /// s (the ratio not below kMinTargetSpeedRatio, LatchRequest's floor); other modes unchanged.

@@ -1100,8 +1100,9 @@ struct WalkingEngine::Impl {
   // The rest of the output: the walk state, the in-sync phase's progress u, the stability class
   // (stability.h: the torso's tilt and the CoM's error), whether another motion may take over,
   // the in-sync pendulum's debug values, the sensor fault bits and the planning failures; the walk
-  // governor learns from the same balance input. Writes *out, governor.
-  void WriteStatus(const Sensed& s, double u, MotionOutput* out) {
+  // governor learns from the same balance input and push_hold (the push gate). Writes *out,
+  // governor.
+  void WriteStatus(const Sensed& s, double u, bool push_hold, MotionOutput* out) {
     WalkDebug& debug = out->debug;
     out->state = walk_state;
     out->phase = u;
@@ -1115,8 +1116,9 @@ struct WalkingEngine::Impl {
                                         debug.com_measured[1] - debug.com_expected[1]);
     out->stability = engine::ClassifyStability(balance);
     // the walk governor (walk_governor.h): the closed loop slows the walk while the torso tilts
+    // and, with planner.governor_push_scale, while the push gate holds
     if (params.observer.enabled) {
-      engine::UpdateWalkGovernor(params.planner, balance, params.cycle_time, &governor);
+      engine::UpdateWalkGovernor(params.planner, balance, params.cycle_time, &governor, push_hold);
     }
     out->leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
     if (queue.count > 0) {
@@ -1187,7 +1189,7 @@ struct WalkingEngine::Impl {
     Act(sensed.sensors, push_hold, command, &out);
     // the output and its last check
     WriteOdometry(&out);
-    WriteStatus(sensed, obs.u, &out);
+    WriteStatus(sensed, obs.u, push_hold, &out);
     Guard(t_start, &out);
     return out;
   }

@@ -114,6 +114,38 @@ TEST(WalkGovernorTest, MinScaleOneIsOff) {
   EXPECT_DOUBLE_EQ(g.speed.theta, 1.0);
 }
 
+// governor_push_scale: while the push gate holds, the scale is at most it (the tilt's ramp
+// still applies below it); then the same hold and a recovery from the lowest scale of the two
+// sources in governor_recovery. Alone (min_scale 1) the tilt does nothing and the push does.
+TEST(WalkGovernorTest, APushHoldsTheScaleAtThePushScaleThenRecovers) {
+  PlannerParams p = On();
+  p.governor_push_scale = 0.5;
+  const double dt = 0.012;
+  WalkGovernorState s;
+  UpdateWalkGovernor(p, Tilt(0.0, 0.0), dt, &s, true);
+  EXPECT_DOUBLE_EQ(s.scale, 0.5);
+  UpdateWalkGovernor(p, Tilt(0.30, 0.0), dt, &s, true);  // the tilt's min_scale is lower
+  EXPECT_NEAR(s.scale, 0.2, 1e-12);
+  p.governor_min_scale = 1.0;  // the push alone
+  s = WalkGovernorState{};
+  UpdateWalkGovernor(p, Tilt(0.30, 0.0), dt, &s, false);
+  EXPECT_DOUBLE_EQ(s.scale, 1.0);
+  for (int i = 0; i < 10; ++i) UpdateWalkGovernor(p, Tilt(0.0, 0.0), dt, &s, true);
+  EXPECT_DOUBLE_EQ(s.scale, 0.5);
+  EXPECT_DOUBLE_EQ(s.held_s, 0.0);
+  // the gate released: held 0.5 s, then (1 - 0.5) / 2 s = 0.25 per second, back after 2 s more
+  double t = 0.0;
+  while (s.scale < 1.0 && t < 10.0) {
+    UpdateWalkGovernor(p, Tilt(0.0, 0.0), dt, &s, false);
+    t += dt;
+  }
+  EXPECT_NEAR(t, 2.5, 2 * dt + 1e-9);
+  p.governor_push_scale = 1.0;  // both off: no change for a push either
+  s = WalkGovernorState{};
+  UpdateWalkGovernor(p, Tilt(0.30, 0.0), dt, &s, true);
+  EXPECT_DOUBLE_EQ(s.scale, 1.0);
+}
+
 TEST(WalkGovernorTest, ScalesSpeedAndTargetRatioOnly) {
   WalkGovernorState s;
   s.scale = 0.25;
