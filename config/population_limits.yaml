@@ -24,6 +24,12 @@
 # down to 0.25 while the torso tilts 0.10-0.20 rad) 3 falls; with the governor and the step lists
 # clipped into the speed region too 1 fall (random:4, seed 1); with pushes of 0.5-1.5 N s while
 # walking 3.98 falls per simulated hour (6 in 1.5 h, seed 1; main 12.6).
+# Sixth round (soak11b, doc/soak.md): with the correction's accelerating pivot cap narrowed only
+# while the CoM moves along the walk (an engine fix, not a key of this file) this file's soak fell
+# 0 times in 6.0 simulated h over seeds 1-4 (ef11d20: 1, random:4 seed 1) and 0 times in 3.0 h on
+# the held-out seeds 5-6; with pushes of 0.5-1.5 N s while walking 5 falls in 1.5 h, seed 1
+# (ef11d20: 11). planner.governor_push_scale 0.5 (the governor on a push) was measured and is not
+# set here: 8 falls with pushes on the same seed.
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22

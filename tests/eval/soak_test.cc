@@ -555,7 +555,11 @@ double Seed4StepListFall(const PopulationRobot& robot, const Params& params,
 // (planner.step_list_speed_limit) of config/population_limits.yaml: worn (noise seeds 4001, 4002)
 // and random:4 (4003) fall in that segment with main's overlay (on 9480e30 too, at the same
 // times: 8.69, 8.47 and 9.41 s) and hold it with the overlay of now (doc/soak.md, fifth round:
-// the governor alone held 12 of 12 such runs, the clip alone 6 of 12).
+// the governor alone held 12 of 12 such runs, the clip alone 6 of 12). Since the sixth round's
+// pivot cap (the accelerating side narrowed only while the CoM moves along the walk,
+// walking_engine.cc CorrectionParams) main's overlay holds all three too: they fell with it on
+// ef11d20 (this test's first expectation, which passed there) and hold now with and without the
+// governor.
 TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
   PopulationRobot worn;
   worn.name = "worn";
@@ -572,7 +576,8 @@ TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
   } cases[] = {{worn, 4001}, {worn, 4002}, {RandomRobot(4), 4003}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.robot.name + " noise seed " + std::to_string(c.seed));
-    EXPECT_FALSE(std::isnan(Seed4StepListFall(c.robot, off, c.seed)));  // the fall, reproduced
+    const double t_off = Seed4StepListFall(c.robot, off, c.seed);  // fell on ef11d20
+    EXPECT_TRUE(std::isnan(t_off)) << "main's overlay fell at " << t_off << " s";
     const double t = Seed4StepListFall(c.robot, on, c.seed);
     EXPECT_TRUE(std::isnan(t)) << "fell at " << t << " s";
   }
