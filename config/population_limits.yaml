@@ -28,8 +28,9 @@
 # while the CoM moves along the walk (an engine fix, not a key of this file) this file's soak fell
 # 0 times in 6.0 simulated h over seeds 1-4 (ef11d20: 1, random:4 seed 1) and 0 times in 3.0 h on
 # the held-out seeds 5-6; with pushes of 0.5-1.5 N s while walking 5 falls in 1.5 h, seed 1
-# (ef11d20: 11). planner.governor_push_scale 0.5 (the governor on a push) was measured and is not
-# set here: 8 falls with pushes on the same seed.
+# (ef11d20: 11), and 13 in 3.0 h on the held-out seeds 2-3 (4.3 per hour; seeds 1-3: 3.98).
+# planner.governor_push_scale 0.5 (the governor on a push) was measured and is not set here: 8
+# falls with pushes on seed 1.
 # Use: lipmwalk-soak --params config/population_limits.yaml, lipmwalk-sim/eval via params.
 planner:
   max_speed_forward: 0.22
