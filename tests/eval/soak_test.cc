@@ -555,7 +555,11 @@ double Seed4StepListFall(const PopulationRobot& robot, const Params& params,
 // (planner.step_list_speed_limit) of config/population_limits.yaml: worn (noise seeds 4001, 4002)
 // and random:4 (4003) fall in that segment with main's overlay (on 9480e30 too, at the same
 // times: 8.69, 8.47 and 9.41 s) and hold it with the overlay of now (doc/soak.md, fifth round:
-// the governor alone held 12 of 12 such runs, the clip alone 6 of 12).
+// the governor alone held 12 of 12 such runs, the clip alone 6 of 12). Since the sixth round's
+// pivot cap (the accelerating side narrowed only while the CoM moves along the walk,
+// walking_engine.cc CorrectionParams) main's overlay holds all three too: they fell with it on
+// ef11d20 (this test's first expectation, which passed there) and hold now with and without the
+// governor.
 TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
   PopulationRobot worn;
   worn.name = "worn";
@@ -572,10 +576,36 @@ TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
   } cases[] = {{worn, 4001}, {worn, 4002}, {RandomRobot(4), 4003}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.robot.name + " noise seed " + std::to_string(c.seed));
-    EXPECT_FALSE(std::isnan(Seed4StepListFall(c.robot, off, c.seed)));  // the fall, reproduced
+    const double t_off = Seed4StepListFall(c.robot, off, c.seed);  // fell on ef11d20
+    EXPECT_TRUE(std::isnan(t_off)) << "main's overlay fell at " << t_off << " s";
     const double t = Seed4StepListFall(c.robot, on, c.seed);
     EXPECT_TRUE(std::isnan(t)) << "fell at " << t << " s";
   }
+}
+
+// random:4's game of seed 1 with config/population_limits.yaml, the one fall left on main
+// ef11d20 without pushes over seeds 1-4 (doc/soak.md, sixth round): standing at 470.5 s of the
+// game, then (−0.076, 0.103, 0.13) from 472.1 s. The measured CoM runs forward (+0.2 m/s, the
+// torso pitched 5° forward) against the backward walk; the correction's pivot cap, narrowed on the
+// front side for a backward walk (observer.accelerating_pivot_cap, 5 mm), leaves system 9 only
+// longer forward steps (0.02 → 0.12 m in five steps), and the robot falls at 474.8 s of the game
+// (476.83 s of the segment, which starts 2 s earlier). With the narrowing only while the CoM
+// estimate moves along the walk (walking_engine.cc, CorrectionParams) the front side brakes with
+// its full 15 mm and the steps stay within ±0.02 m. The whole game from its start (the state the
+// robot falls from — hot knees, the bias estimate — is not reproduced by a segment from a fresh
+// stand: 8 of 8 noise seeds of such a segment held on main), about 13 s of CPU.
+TEST(SoakGameTest, Random4Seed1HoldsTheBackwardWalkWhoseCoMRunsForward) {
+  const Params d = DefaultParams();
+  SoakTimeline tl = DrawTimeline(ReadSpeedLimits(d), ReadStepLimits(d), 600.0, false, 1);
+  tl.duration_s = 477.0;  // 1.2 s past main's fall (game time 474.8 s)
+  while (tl.commands.back().t >= tl.duration_s) tl.commands.pop_back();
+  const std::string yaml = SegmentScenarioYaml(tl, 0.0, VariationYaml(RandomRobot(4)),
+                                               ParamsYaml(PopulationLimitsParams()), 1000);
+  sim::RunOptions ro;
+  ro.write_files = false;
+  const sim::RunResult r = sim::RunScenario(sim::ParseScenario(yaml, "random4_seed1.yaml"), ro);
+  EXPECT_FALSE(r.fell) << "fell at " << r.fall_time_s << " s of the segment";
+  EXPECT_NEAR(r.duration_s, 479.0, 0.02);
 }
 
 // --first-seed: RunSoak plays seeds first_seed..first_seed + seeds - 1, each the game its seed

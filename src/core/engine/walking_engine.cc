@@ -760,7 +760,7 @@ struct WalkingEngine::Impl {
   // rebuilt), and AdjustStep's trial.
   void Correct(const ComEstimate& est) {
     const engine::PhaseQueue saved = queue;
-    const Params& cp = CorrectionParams();
+    const Params& cp = CorrectionParams(est.x.velocity);
     RefitY(est.y);
     const Pose2 old_step = queue.slot[0].feet.next_step;
     const engine::PhaseQueue refit_only = queue;
@@ -774,10 +774,17 @@ struct WalkingEngine::Impl {
   // The parameters the correction plans with: the slow loop's pivot cap (walking forward
   // (backward) the balance cap on r_x is narrowed to observer.accelerating_pivot_cap on the side
   // that accelerates the CoM along the walk, a pivot behind (ahead of) the CoM's path; the braking
-  // side keeps the full cap). Reads planner.speed.
-  const Params& CorrectionParams() const {
+  // side keeps the full cap). Only while the CoM estimate moves along the walk too (v_x, the
+  // estimate's Q-frame velocity [m/s], beyond kPivotCapSpeed on the planned speed's side): a CoM
+  // running against the walk (random:4's forward runaway in a backward walk, doc/soak.md; a push
+  // from the front while walking forward) needs exactly the narrowed side to brake, and with it
+  // narrowed system 9 lengthens the steps instead, ever more (0.12 m steps for a backward request,
+  // then the fall). Reads planner.speed.
+  const Params& CorrectionParams(double v_x) const {
     const double vx = planner.speed.x;
-    return vx > kPivotCapSpeed ? params_forward : (vx < -kPivotCapSpeed ? params_backward : params);
+    if (vx > kPivotCapSpeed && v_x > kPivotCapSpeed) return params_forward;
+    if (vx < -kPivotCapSpeed && v_x < -kPivotCapSpeed) return params_backward;
+    return params;
   }
 
   // The y pendulum of the in-sync phase through the estimate (eqs. 17-20, pendulum_refit.h),
@@ -1106,8 +1113,9 @@ struct WalkingEngine::Impl {
   // The rest of the output: the walk state, the in-sync phase's progress u, the stability class
   // (stability.h: the torso's tilt and the CoM's error), whether another motion may take over,
   // the in-sync pendulum's debug values, the sensor fault bits and the planning failures; the walk
-  // governor learns from the same balance input. Writes *out, governor.
-  void WriteStatus(const Sensed& s, double u, MotionOutput* out) {
+  // governor learns from the same balance input and push_hold (the push gate). Writes *out,
+  // governor.
+  void WriteStatus(const Sensed& s, double u, bool push_hold, MotionOutput* out) {
     WalkDebug& debug = out->debug;
     out->state = walk_state;
     out->phase = u;
@@ -1121,8 +1129,9 @@ struct WalkingEngine::Impl {
                                         debug.com_measured[1] - debug.com_expected[1]);
     out->stability = engine::ClassifyStability(balance);
     // the walk governor (walk_governor.h): the closed loop slows the walk while the torso tilts
+    // and, with planner.governor_push_scale, while the push gate holds
     if (params.observer.enabled) {
-      engine::UpdateWalkGovernor(params.planner, balance, params.cycle_time, &governor);
+      engine::UpdateWalkGovernor(params.planner, balance, params.cycle_time, &governor, push_hold);
     }
     out->leaving_possible = walk_state == WalkState::kStanding && blend >= 1.0;
     if (queue.count > 0) {
@@ -1193,7 +1202,7 @@ struct WalkingEngine::Impl {
     Act(sensed.sensors, push_hold, command, &out);
     // the output and its last check
     WriteOdometry(&out);
-    WriteStatus(sensed, obs.u, &out);
+    WriteStatus(sensed, obs.u, push_hold, &out);
     Guard(t_start, &out);
     return out;
   }
