@@ -158,3 +158,16 @@ calibration:                     # [rad] per-robot joint calibration: encoder re
   RWristYaw: 0.0
   LHand: 0.0
   RHand: 0.0
+
+capture:                         # beyond the paper (issue 12): the capture step backward (forward) on the spot (engine/capture_step.h, doc/balance.md "The capture step that is not a pendulum re-plan"); closed loop only; off (+0.1 N s backward, not the 1.3 x the open loop)
+  step: false                    # backward pushes: the swing foot being commanded lands at the measured capture point's deviation, the commanded CoM kept until it lands
+  forward: false                 # forward pushes too
+  threshold_x: 0.02              # [m] the measured CoM deviation (minus the bias) and its capture point deviation both beyond this, in the same direction, start it
+  step_gain: 0.4                 # [-] landing shift per metre of capture point deviation (1 at the full capture point made the robot fall: doc/balance.md "The capture step")
+  max_shift: 0.08                # [m] largest shift of the landing point from the planned step (and within 1.5 times the planner's step limits)
+  max_progress: 0.6              # [-] no change of the landing point beyond this commanded swing progress
+  extra_lift: 0.02               # [m] added lift of the moved swing foot
+  prop_down: true                # the old support foot stays down in the phase after the capture step (a double support while the capture foot props) instead of stepping in place
+  rate_weight: 0.0               # [-] the capture point deviation the step follows is e + rate_weight ė/k (1: the LIPM's capture point; ė jumps at each support change)
+  move_share: 0.5                # [-] the faster swing: the moved foot reaches its landing point's x, y within this share of the swing left, then comes down (1: at the swing's end)
+  max_speed: 0.03                # [m/s] no capture step starts while the requested or the planned walking speed (x or y) exceeds this (at half speed it cost more than it gained)

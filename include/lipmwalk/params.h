@@ -290,6 +290,38 @@ struct ReactionParams {
   double damping_max = 0.15;       ///< largest ankle offset of the push damping [rad]
 };
 
+/// The capture step forward and backward on the spot (engine/capture_step.h; issue 12,
+/// doc/balance.md "The capture step that is not a pendulum re-plan"): the swing foot being
+/// commanded lands behind (ahead) by the measured deviation, the commanded CoM kept where the plan
+/// had it. Closed loop only; off by default (measured: +0.1 N s backward on the nominal robot,
+/// short of issue 12's 1.3 x the open loop).
+struct CaptureParams {
+  bool step = false;     ///< on for backward pushes
+  bool forward = false;  ///< forward pushes too
+  /// The measured CoM deviation (measured minus expected minus bias, x) and its capture point
+  /// deviation must both pass this, in the same direction, to start a capture step [m].
+  double threshold_x = 0.02;
+  /// Landing shift per metre of the deviation [-] (1 at the full capture point made the robot
+  /// fall: doc/balance.md "The capture step that is not a pendulum re-plan").
+  double step_gain = 0.4;
+  double max_shift = 0.08;    ///< largest shift of the landing point from the planned step [m]
+  double max_progress = 0.6;  ///< no change of the landing point beyond this commanded progress
+  double extra_lift = 0.02;   ///< added lift of the moved swing foot [m]
+  /// The old support foot stays down in the phase after the capture step (a double support while
+  /// the capture foot props), instead of stepping in place.
+  bool prop_down = true;
+  /// The share of the rate term ė / k in the capture point deviation the step follows, ξ = e +
+  /// rate_weight ė / k (1: the LIPM's capture point; the measured rate jumps at each support
+  /// change) [-].
+  double rate_weight = 0.0;
+  /// The faster swing: the moved foot reaches its landing point's x, y within this share of the
+  /// swing that is left, then comes down (1: at the swing's end, as the plan's path) [-].
+  double move_share = 0.5;
+  /// No capture step starts while the requested or the planned walking speed (x or y) exceeds
+  /// this [m/s]: at half speed it cost more than it gained (doc/balance.md "The capture step").
+  double max_speed = 0.03;
+};
+
 struct StiffnessParams {
   double legs = 0.9;
   double ankles = 0.9;
@@ -330,6 +362,7 @@ struct Params {
   ReactionParams reaction;
   StiffnessParams stiffness;
   CalibrationParams calibration;
+  CaptureParams capture;
 };
 
 /// Valid range of a parameter (inclusive).
@@ -482,6 +515,19 @@ void VisitParams(P& p, Visitor&& visit) {
     visit(kCalibrationKeys[j], p.calibration.joint_offset[static_cast<std::size_t>(j)],
           ParamRange{-0.2, 0.2}, "rad");
   }
+
+  auto& ca = p.capture;
+  visit("capture.step", ca.step, ParamRange{0, 1}, "-");
+  visit("capture.forward", ca.forward, ParamRange{0, 1}, "-");
+  visit("capture.threshold_x", ca.threshold_x, ParamRange{0.0, 0.3}, "m");
+  visit("capture.step_gain", ca.step_gain, ParamRange{0.0, 3.0}, "-");
+  visit("capture.max_shift", ca.max_shift, ParamRange{0.0, 0.15}, "m");
+  visit("capture.max_progress", ca.max_progress, ParamRange{0.0, 0.99}, "-");
+  visit("capture.extra_lift", ca.extra_lift, ParamRange{0.0, 0.03}, "m");
+  visit("capture.prop_down", ca.prop_down, ParamRange{0, 1}, "-");
+  visit("capture.rate_weight", ca.rate_weight, ParamRange{0.0, 2.0}, "-");
+  visit("capture.move_share", ca.move_share, ParamRange{0.05, 1.0}, "-");
+  visit("capture.max_speed", ca.max_speed, ParamRange{0.0, 1.0}, "m/s");
 }
 
 /// The first problem found in a parameter set.

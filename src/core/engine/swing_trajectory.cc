@@ -66,7 +66,7 @@ SolePose CalcSwingPose(double u, const Pose2& start, const Pose2& target, double
 void EvalSwingCorrection(const SwingCorrection& c, double u, double offset[3]) {
   offset[0] = offset[1] = offset[2] = 0.0;
   if (!c.active || u < c.u0) return;
-  const double L = 1.0 - c.u0;
+  const double L = c.u1 - c.u0;
   const double s = std::min(1.0, (u - c.u0) / L);
   const double h00 = (2.0 * s - 3.0) * s * s + 1.0;  // 2s^3 - 3s^2 + 1
   const double h10 = ((s - 2.0) * s + 1.0) * s;      // s^3 - 2s^2 + s
@@ -77,7 +77,7 @@ void EvalSwingCorrection(const SwingCorrection& c, double u, double offset[3]) {
 void EvalSwingCorrectionSlope(const SwingCorrection& c, double u, double slope[3]) {
   slope[0] = slope[1] = slope[2] = 0.0;
   if (!c.active) return;
-  const double L = 1.0 - c.u0;
+  const double L = c.u1 - c.u0;
   const double s = std::clamp((u - c.u0) / L, 0.0, 1.0);
   if (u < c.u0) return;
   const double d00 = 6.0 * s * (s - 1.0);        // d h00 / ds

@@ -64,15 +64,17 @@ SolePose CalcSwingPose(double u, const Pose2& start, const Pose2& target, double
                        double outward, double outward_sign, double pitch, double move_delay,
                        const TurnWindow& turn);
 
-/// A change of the swing foot's path during the swing (beyond the paper: the capture step of
-/// push_reaction.h). Added to the path in the phase's end frame from u0 on: a cubic Hermite
-/// offset h(σ), σ = (u − u0) / (1 − u0), from p0 with slope m0 (per unit of u) at u0 to zero
-/// offset and zero slope at u = 1, plus an extra lift `lift` LiftProfile(σ). So the foot lands
+/// A change of the swing foot's path during the swing (beyond the paper: the capture steps of
+/// push_reaction.h and capture_step.h). Added to the path in the phase's end frame from u0 on: a
+/// cubic Hermite offset h(σ), σ = (u − u0) / (u1 − u0) (at most 1), from p0 with slope m0 (per
+/// unit of u) at u0 to zero offset and zero slope at u = u1 (1 but for capture_step.h's faster
+/// swing), plus an extra lift `lift` LiftProfile(σ). So the foot lands
 /// where the (new) path lands, with zero velocity, and, with p0 and m0 from StartSwingCorrection,
 /// position and velocity are continuous at the change.
 struct SwingCorrection {
   bool active = false;
   double u0 = 0.0;                 ///< progress where it begins [-], < 1
+  double u1 = 1.0;                 ///< progress where it ends [-], u0 < u1 <= 1
   double p0[3] = {0.0, 0.0, 0.0};  ///< offset at u0 (x, y, z) [m]
   double m0[3] = {0.0, 0.0, 0.0};  ///< d offset / du at u0 [m]
   double lift = 0.0;               ///< extra lift at σ = 1/2 [m]

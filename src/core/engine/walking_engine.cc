@@ -11,6 +11,7 @@
 #include "core/body/body_model.h"
 #include "core/body/com_placement.h"
 #include "core/body/leg_ik.h"
+#include "core/engine/capture_step.h"
 #include "core/engine/gait_geometry.h"
 #include "core/engine/phase_queue.h"
 #include "core/engine/posture.h"
@@ -138,6 +139,7 @@ struct WalkingEngine::Impl {
     p_FT_valid = false;
     innovation_bias = Eigen::Vector2d::Zero();
     reaction = engine::PushReactionState{};
+    capture = engine::CaptureStepState{};
     push_gate = engine::PushGateState{};
     com_offset = observer::ComOffsetState{};
     heat_relief = observer::HeatReliefState{};
@@ -746,6 +748,8 @@ struct WalkingEngine::Impl {
   // snapshots of the queue: `saved` (uncorrected), `refit_only` (slot 0 refit, the successor not
   // rebuilt), and AdjustStep's trial.
   void Correct(const ComEstimate& est) {
+    // a capture step moved this phase's landing point: the commanded CoM stays until it lands
+    if (engine::CaptureStepHoldsCorrection(capture, phase_id)) return;
     const engine::PhaseQueue saved = queue;
     const Params& cp = CorrectionParams();
     RefitY(est.y);
@@ -859,6 +863,28 @@ struct WalkingEngine::Impl {
     engine::ReactToPush(params, e, measurement_ok, phase_id, &queue, &reaction);
   }
 
+  // 4. Plan, beyond the paper: the capture step forward/backward (capture_step.h) after the
+  // planning (slot 2 exists once the commanded time has crossed the support change), from the
+  // fast loop's deviation e and capture point deviation ξ of this cycle. Writes queue, capture.
+  void CaptureStep(bool measurement_ok) {
+    if (!params.observer.enabled || !params.capture.step || queue.count == 0) return;
+    // on the spot only (capture.max_speed, the requested and the planned speed: the walk
+    // governor slows a pushed walk): walking, holding the correction costs more than the step
+    // gains (doc/balance.md "The capture step")
+    const Pose2 asked = request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
+    const double v_max = params.capture.max_speed;
+    const bool on_the_spot = std::abs(planner.speed.x) <= v_max &&
+                             std::abs(planner.speed.y) <= v_max && std::abs(asked.x) <= v_max &&
+                             std::abs(asked.y) <= v_max;
+    const bool walk = queue.slot[0].pendulum.type == PhaseType::kWalk && on_the_spot;
+    // the capture point deviation with the rate's share capture.rate_weight (ė is noisy)
+    const double xi =
+        reaction.e.x() + params.capture.rate_weight * (reaction.xi.x() - reaction.e.x());
+    engine::UpdateCaptureStep(params, reaction.e.x(), xi,
+                              measurement_ok && walk && reaction.have_last, phase_id, &queue,
+                              &capture);
+  }
+
   // 4. Plan: once the commanded time passes the in-sync phase's support change, slot 1 is being
   // commanded and the phase after it (slot 2, where slot 1's swing foot lands) is needed
   // (PlanAhead). Writes queue, planner, request and what PlanAhead writes.
@@ -866,7 +892,11 @@ struct WalkingEngine::Impl {
     const pendulum::PendulumPhase& p0 = queue.slot[0].pendulum;
     if (queue.count == 2 && p0.type != PhaseType::kStop && p0.t + params.observer.delay >= p0.t_e &&
         queue.slot[1].pendulum.type != PhaseType::kStop) {
+      // a capture step (capture_step.h): the planning from the plan's geometry, then the prop
+      const bool capture_step = engine::CaptureStepPlanning(capture, phase_id);
+      if (capture_step) engine::UndoCaptureStep(capture, &queue);
       PlanAhead();
+      if (capture_step) engine::PropAfterCaptureStep(capture, params.capture.prop_down, &queue);
     }
   }
 
@@ -1176,6 +1206,7 @@ struct WalkingEngine::Impl {
     FastLoop(sensed.measurement_ok, out.debug);
     // 4. plan, 5. control, 6. act
     PlanWhenDue();
+    CaptureStep(sensed.measurement_ok);
     const Command command = Control(frame.joint_temperature, &out.debug);
     Act(sensed.sensors, push_hold, command, &out);
     // the output and its last check
@@ -1290,6 +1321,7 @@ struct WalkingEngine::Impl {
   Eigen::Vector3d p_FT = Eigen::Vector3d::Zero();             // torso in the commanded frame [m]
   Eigen::Vector2d innovation_bias = Eigen::Vector2d::Zero();  // constant part of x_m - x_e [m]
   engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
+  engine::CaptureStepState capture;          // the capture step forward/backward (capture_step.h)
   engine::PushGateState push_gate;           // a push is not an offset: the slow estimates hold
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
   observer::HeatReliefState heat_relief;     // the slow loop's stance raise for hot knees

@@ -13,3 +13,4 @@ lipmwalk_add_test(NAME walking_engine_interface_test SOURCES walking_engine_inte
 lipmwalk_add_test(NAME push_reaction_test SOURCES push_reaction_test.cc LIBS lipmwalk)
 lipmwalk_add_test(NAME walking_engine_odometry_test SOURCES walking_engine_odometry_test.cc LIBS lipmwalk)
 lipmwalk_add_test(NAME walk_governor_test SOURCES walk_governor_test.cc LIBS lipmwalk)
+lipmwalk_add_test(NAME capture_step_test SOURCES capture_step_test.cc LIBS lipmwalk)

@@ -1,0 +1,119 @@
+// The capture step forward and backward (issue 12; doc/balance.md "The capture step that is not a
+// pendulum re-plan").
+//
+// Why: pushed backward on the spot, the robot topples slowly over its heels while it keeps
+// stepping where the plan has its feet; re-planning the pendulum from the moved step or from the
+// measured CoM state makes the commanded CoM follow the fall (doc/balance.md, "What was tried").
+// What catches a 3D-LIPM falling at velocity ẋ is a foot at its capture point x + ẋ/ω (ω =
+// sqrt(g/h)), and nothing else moving: this module moves the landing point of the swing foot that
+// is being commanded by the measured capture point's deviation from the planned one, and keeps the
+// commanded CoM exactly where the plan had it until that foot lands (the moved step goes into the
+// successor's pivot, eq. (7) depends on r̄ + s̄ only: engine::KeepStep); the paper's correction
+// (Correct) holds for the in-sync phase whose landing was moved and for the prop phase after it;
+// then the correction re-starts the pendulum from where the robot stands.
+//
+//   - detection: the measured CoM's deviation e = x_m − x_e − bias (x, Q of the in-sync phase; the
+//     fast loop's PushReactionState, no filter, no observer delay) and its capture point deviation
+//     ξ = e + capture.rate_weight ė / k_x (the engine passes it). A capture step starts when both
+//     pass capture.threshold_x in the same direction (e alone: the robot's own deviations in plain
+//     walks stay within 10-20 mm; ξ alone reaches 80-130 mm there on the imperfect robots,
+//     doc/balance.md "The push gate"); backward always (capture.step), forward only with
+//     capture.forward;
+//   - the landing target: the step planned for the swing foot being commanded (slot 0's while the
+//     commanded time is in the in-sync phase, slot 1's once it has crossed the support change)
+//     plus capture.step_gain ξ, at most capture.max_shift from the planned step and within the
+//     leg's reach (1.5 times planner.max_step_backward / max_step_forward, as ApplyPlan);
+//   - while the swing's commanded progress is below capture.max_progress, the target follows ξ as
+//     it grows (never back; in steps of kMinShiftChange), the swing path joined without a jump in
+//     position or velocity (SwingCorrection), capture.extra_lift added at the first change;
+//   - the prop phase: the phase after the capture step is planned from the plan's geometry
+//     (UndoCaptureStep, then PlanAhead, then PropAfterCaptureStep): the old support foot's step
+//     is minus the shift, so it stays where the plan had it (capture.prop_down: it stays down, a
+//     double support), and the frame, pivot and CoM of the phase after it are the plan's; the
+//     correction holds for the moved phase and the prop phase;
+//   - the hand-over: two phases on (the capture foot's next swing brings it back) the correction
+//     runs again and the state forgets the step;
+//   - the faster swing (capture.move_share): the moved foot reaches its landing point within that
+//     share of the swing left (SwingCorrection::u1), then comes down.
+//
+// Measured (doc/balance.md "The capture step that is not a pendulum re-plan"): a step at the full
+// capture point lands early and short under a body tilted backward and the prop phase then drives
+// the robot into a forward rebound (falls from 0.9 N s where the closed loop holds 1.5); with a
+// small step (0.4 times the deviation) it holds 0.1 N s more on the nominal robot, most of it
+// from the held correction, not from the landing point. Off by default; on the spot only
+// (capture.max_speed): walking, it cost up to 1 N s.
+//
+// Allocation-free, noexcept, no I/O; knows nothing of the simulated robot. Closed loop only
+// (the open loop does not observe the push).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/engine/phase_queue.h"
+#include "lipmwalk/params.h"
+
+namespace lipmwalk::engine {
+
+/// The capture step's state (one step at a time).
+struct CaptureStepState {
+  /// Phase id (the engine's phase_id numbering) of the phase whose landing point was moved;
+  /// −1: none.
+  int moved_phase = -1;
+  double planned_x = 0.0;  ///< that landing's planned step x before the capture step [m]
+  double applied_x = 0.0;  ///< the shift taken so far [m]
+  int steps = 0;           ///< capture steps started since the walk began (for tests, the log)
+};
+
+/// The capture point x + ẋ / k of a 3D-LIPM state [m] (k = sqrt(g / h) > 0 [1/s]).
+double CapturePoint(double x, double xd, double k) noexcept;
+
+/// The 3D-LIPM state after time t from (x, ẋ) about a pivot at 0 (eqs. (1), (2) of the paper):
+/// x(t) = x cosh(kt) + ẋ/k sinh(kt), ẋ(t) = x k sinh(kt) + ẋ cosh(kt). [m], [m/s].
+Eigen::Vector2d LipmState(double x, double xd, double k, double t) noexcept;
+
+/// Whether the deviation e and its capture point deviation xi (x axis, [m]) start a capture step:
+/// both beyond capture.threshold_x backward (e, xi < 0) with capture.step, or forward with
+/// capture.forward too. Non-finite input: false.
+bool CaptureStepWanted(const CaptureParams& params, double e, double xi) noexcept;
+
+/// The landing step x [m] for the planned step x `planned_x` and the capture point deviation xi:
+/// planned_x + step_gain xi, at most max_shift from planned_x, within the leg's reach
+/// [−1.5 planner.max_step_backward, 1.5 planner.max_step_forward].
+double CaptureLandingX(const Params& params, double planned_x, double xi) noexcept;
+
+/// Moves the landing point (x) of the swing of slot c (0 or 1, c + 1 < queue->count, a walk
+/// phase that swings) to `step_x` at the commanded progress u of that slot: the commanded CoM
+/// unchanged (KeepStep: the successor's pivot takes the difference), the swing foot's path
+/// joined without a jump in position or velocity, `extra_lift` added. Returns false, nothing
+/// changed, where the slot does not swing or u >= 1.
+bool MoveLandingX(const Params& params, int c, double step_x, double u, double extra_lift,
+                  PhaseQueue* queue) noexcept;
+
+/// One cycle of the capture step, after the fast loop (e, xi of PushReactionState) and the
+/// planning (slot 2 exists once the commanded time has crossed the support change): `phase_id`
+/// is the in-sync phase's id, `valid` a good measurement in a walk phase of the closed loop.
+/// Returns true when it moved a landing point in this cycle.
+bool UpdateCaptureStep(const Params& params, double e_x, double xi_x, bool valid, int phase_id,
+                       PhaseQueue* queue, CaptureStepState* state) noexcept;
+
+/// Whether the paper's correction holds in this cycle: the in-sync phase's landing point was
+/// moved by a capture step, or the in-sync phase is the prop phase after it (the commanded CoM
+/// stays where the plan had it until the gait is back on its plan).
+bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noexcept;
+
+/// Whether the in-sync phase is the one whose landing point was moved (its successor's planning,
+/// PlanAhead, is to be wrapped in UndoCaptureStep and PropAfterCaptureStep).
+bool CaptureStepPlanning(const CaptureStepState& state, int phase_id) noexcept;
+
+/// Before the planning of the phase after the prop phase: slot 0's landing put back to the
+/// planned step (KeepStep), so that the planner and system (9) plan from the plan's geometry.
+void UndoCaptureStep(const CaptureStepState& state, PhaseQueue* queue) noexcept;
+
+/// After that planning: slot 0's landing moved again by the capture step's shift, and slot 1's
+/// (the prop phase's: the old support foot) by minus that shift, both with KeepStep: the commanded
+/// CoM over the three phases is the plan's, and the old support foot lands where the plan had it;
+/// only the capture foot stands behind (ahead) for the prop phase, until its next swing.
+void PropAfterCaptureStep(const CaptureStepState& state, bool prop_down,
+                          PhaseQueue* queue) noexcept;
+
+}  // namespace lipmwalk::engine

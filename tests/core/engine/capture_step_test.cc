@@ -1,0 +1,257 @@
+// The capture step forward/backward (src/core/engine/capture_step.h) against the 3D-LIPM's
+// analytics: the capture point and the state it brings to rest, the landing target and its
+// limits, the moved landing with the commanded CoM unchanged (eq. (7): r̄ + s̄) and the swing foot
+// continuous, the prop phase's geometry, the faster swing's correction window
+// (SwingCorrection::u1, swing_trajectory.h), and the state machine that holds the correction.
+#include "core/engine/capture_step.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/engine/gait_geometry.h"
+#include "core/engine/push_reaction.h"
+#include "core/engine/swing_trajectory.h"
+#include "core/pendulum/pendulum_phase.h"
+
+namespace lipmwalk::engine {
+namespace {
+
+using pendulum::PhaseType;
+
+// Identities of closed-form expressions of O(0.1 m) values: rounding near 1e-16 m.
+constexpr double kExact = 1e-12;
+
+GTEST_TEST(CaptureStepTest, TheCapturePointIsWhereAPivotBringsTheLipmToRest) {
+  // x'' = k^2 x about a pivot at 0: the state with x + ẋ/k = 0 converges, x(t) = x0 e^{-kt};
+  // any other state's capture point diverges as ξ0 e^{kt}
+  const double k = std::sqrt(9.81 / 0.26);
+  const double x0 = -0.05;
+  EXPECT_NEAR(CapturePoint(x0, -k * x0, k), 0.0, kExact);
+  for (double t : {0.05, 0.2, 0.6}) {
+    const Eigen::Vector2d s = LipmState(x0, -k * x0, k, t);
+    EXPECT_NEAR(s.x(), x0 * std::exp(-k * t), kExact) << t;
+    EXPECT_NEAR(s.y(), -k * x0 * std::exp(-k * t), kExact) << t;
+    const double xd0 = -0.3;  // pushed backward
+    const Eigen::Vector2d p = LipmState(0.0, xd0, k, t);
+    EXPECT_NEAR(CapturePoint(p.x(), p.y(), k), (xd0 / k) * std::exp(k * t), kExact) << t;
+  }
+  // a pivot moved to the capture point of (0, ẋ) brings the CoM to rest over it
+  const double xd0 = -0.3, xi = CapturePoint(0.0, xd0, k);
+  const Eigen::Vector2d rel = LipmState(0.0 - xi, xd0, k, 3.0);
+  EXPECT_NEAR(rel.x(), 0.0, 1e-8);
+  EXPECT_NEAR(rel.y(), 0.0, 1e-7);
+}
+
+GTEST_TEST(CaptureStepTest, WantedOnlyWhenDeviationAndCapturePointBothPassTheThreshold) {
+  CaptureParams p;
+  p.step = true;
+  p.threshold_x = 0.02;
+  EXPECT_TRUE(CaptureStepWanted(p, -0.021, -0.03));
+  EXPECT_FALSE(CaptureStepWanted(p, -0.019, -0.10));  // the capture point alone: no
+  EXPECT_FALSE(CaptureStepWanted(p, -0.030, -0.01));  // the deviation alone: no
+  EXPECT_FALSE(CaptureStepWanted(p, 0.03, 0.05));     // forward only with capture.forward
+  p.forward = true;
+  EXPECT_TRUE(CaptureStepWanted(p, 0.03, 0.05));
+  EXPECT_FALSE(CaptureStepWanted(p, 0.03, -0.05));  // not the same direction
+  EXPECT_FALSE(CaptureStepWanted(p, std::numeric_limits<double>::quiet_NaN(), -0.05));
+  p.step = false;
+  EXPECT_FALSE(CaptureStepWanted(p, -0.05, -0.05));
+}
+
+GTEST_TEST(CaptureStepTest, LandingTargetIsThePlannedStepPlusTheCapturePointWithinTheLimits) {
+  Params params;
+  params.capture.step_gain = 1.0;
+  params.capture.max_shift = 0.08;
+  params.planner.max_step_backward = 0.06;
+  params.planner.max_step_forward = 0.08;
+  EXPECT_NEAR(CaptureLandingX(params, 0.0, -0.035), -0.035, kExact);
+  EXPECT_NEAR(CaptureLandingX(params, 0.02, -0.035), -0.015, kExact);
+  params.capture.step_gain = 0.4;
+  EXPECT_NEAR(CaptureLandingX(params, 0.0, -0.05), -0.02, kExact);
+  params.capture.step_gain = 1.0;
+  EXPECT_NEAR(CaptureLandingX(params, 0.0, -0.2), -0.08, kExact);    // the shift's bound
+  EXPECT_NEAR(CaptureLandingX(params, -0.04, -0.2), -0.09, kExact);  // the reach: 1.5 x 0.06
+  EXPECT_NEAR(CaptureLandingX(params, 0.08, 0.2), 0.12, kExact);     // 1.5 x 0.08 forward
+}
+
+// A walking queue on the spot (the engine's own planning), slot 0 a walk phase at the share
+// t_share of its duration.
+PhaseQueue SpotQueue(const Params& params, double t_share) {
+  PhaseQueue q;
+  const double T = params.pendulum.single_support_duration;
+  EXPECT_TRUE(StartWalk(params, SupportLeg::kLeft, Eigen::Vector2d::Zero(), T, &q));
+  for (int i = 0; i < 4; ++i) {
+    PlanThirdPhase(params, {0.0, 0.0, 0.0}, T, false, &q);
+    ShiftQueue(&q);
+  }
+  pendulum::PendulumPhase& ph = q.slot[0].pendulum;
+  ph.t = ph.t_b + t_share * (ph.t_e - ph.t_b);
+  return q;
+}
+
+// The CoM of slot 0's pendulum continued into slot 1 (eq. (21)), in slot 0's frame Q.
+Eigen::Vector2d ComAhead(const PhaseQueue& q, double lookahead) {
+  return pendulum::PredictCom(q.slot[0].pendulum, q.slot[1].pendulum, lookahead).p_QC;
+}
+
+GTEST_TEST(CaptureStepTest, MovedLandingKeepsTheCommandedComAndTheSwingFootContinuous) {
+  Params params;
+  params.capture.move_share = 1.0;  // the correction over the whole rest of the swing (below)
+  const PhaseQueue before = SpotQueue(params, 0.3);
+  ASSERT_EQ(before.count, 2);
+  ASSERT_EQ(before.slot[0].pendulum.type, PhaseType::kWalk);
+  PhaseQueue after = before;
+  const double u = 0.4, x = -0.05;
+  ASSERT_TRUE(MoveLandingX(params, 0, x, u, 0.005, &after));
+  // the landing step moved, the successor's frame with it
+  EXPECT_NEAR(after.slot[0].feet.next_step.x, x, kExact);
+  EXPECT_NEAR(after.slot[1].feet.step.x, x, kExact);
+  EXPECT_NEAR(after.slot[1].pendulum.s.x(), EffectiveStep(after.slot[0].feet.next_step).x(),
+              kExact);
+  // the commanded CoM over this phase and into the next is the plan's (r̄ + s̄ unchanged)
+  for (double d : {0.0, 0.05, 0.15, 0.3, 0.4}) {
+    const Eigen::Vector2d a = ComAhead(before, d), b = ComAhead(after, d);
+    EXPECT_NEAR(a.x(), b.x(), 1e-9) << d;
+    EXPECT_NEAR(a.y(), b.y(), 1e-9) << d;
+  }
+  // the swing foot where it was at u, and as fast: a step h on, old and new path differ by
+  // O(h^2) only (the correction starts at u, so no central difference across it)
+  const SolePose s0 = CalcSwingSoleInEndFrame(params, before.slot[0].feet, u);
+  const SolePose s1 = CalcSwingSoleInEndFrame(params, after.slot[0].feet, u);
+  EXPECT_NEAR(s0.x, s1.x, 1e-9);
+  EXPECT_NEAR(s0.y, s1.y, 1e-9);
+  EXPECT_NEAR(s0.z, s1.z, 1e-9);
+  const double h = 1e-3;
+  const SolePose a0 = CalcSwingSoleInEndFrame(params, before.slot[0].feet, u + h);
+  const SolePose a1 = CalcSwingSoleInEndFrame(params, after.slot[0].feet, u + h);
+  // the paths' velocities alike: what is left is the correction's curvature, at most
+  // (1/2) 6 |Δ| / (1 − u)^2 h^2 = 0.5 x 6 x 0.05 / 0.36 x 1e-6 = 4.2e-7 m (Hermite h00'' = −6)
+  EXPECT_NEAR(a0.x, a1.x, 1e-6);
+  EXPECT_NEAR(a0.y, a1.y, 1e-6);
+  EXPECT_NEAR(a0.z, a1.z, 1e-6);
+  EXPECT_GT(std::abs(CalcSwingSoleInEndFrame(params, after.slot[0].feet, 0.8).x -
+                     CalcSwingSoleInEndFrame(params, before.slot[0].feet, 0.8).x),
+            0.02);  // and then it goes its own way
+  const SupportLeg swing = OtherLeg(after.slot[0].feet.support);
+  const Pose2 landing = Compose(after.slot[0].feet.next_step, SupportSolePose(params, swing));
+  const SolePose end = CalcSwingSoleInEndFrame(params, after.slot[0].feet, 1.0);
+  EXPECT_NEAR(end.x, landing.x, 1e-9);
+  EXPECT_NEAR(end.y, landing.y, 1e-9);
+  EXPECT_NEAR(end.z, 0.0, 1e-9);
+  // refused where nothing swings or the swing is over
+  PhaseQueue late = before;
+  EXPECT_FALSE(MoveLandingX(params, 0, x, 1.0, 0.0, &late));
+  EXPECT_FALSE(MoveLandingX(params, 1, x, 0.2, 0.0, &late));  // slot 2 is not planned
+}
+
+GTEST_TEST(CaptureStepTest, TheFasterSwingReachesTheLandingPointByU1ThenComesDown) {
+  Params params;
+  params.capture.move_share = 0.5;
+  PhaseQueue q = SpotQueue(params, 0.3);
+  const double u = 0.3, x = -0.06;
+  ASSERT_TRUE(MoveLandingX(params, 0, x, u, 0.02, &q));
+  const SwingCorrection& c = q.slot[0].feet.correction;
+  ASSERT_TRUE(c.active);
+  EXPECT_NEAR(c.u1, u + 0.5 * (1.0 - u), kExact);
+  const SupportLeg swing = OtherLeg(q.slot[0].feet.support);
+  const Pose2 landing = Compose(q.slot[0].feet.next_step, SupportSolePose(params, swing));
+  // from u1 on the foot stands over its landing point's x and only its lift (and the plan's own
+  // outward excursion of swing.lift_outward in y) changes
+  for (double v : {c.u1, 0.8, 0.95, 1.0}) {
+    const SolePose s = CalcSwingSoleInEndFrame(params, q.slot[0].feet, v);
+    EXPECT_NEAR(s.x, landing.x, 1e-9) << v;
+    EXPECT_NEAR(s.y, landing.y, std::abs(params.swing.lift_outward) + 1e-9) << v;
+  }
+  EXPECT_NEAR(CalcSwingSoleInEndFrame(params, q.slot[0].feet, 1.0).y, landing.y, 1e-9);
+  EXPECT_NEAR(CalcSwingSoleInEndFrame(params, q.slot[0].feet, 1.0).z, 0.0, 1e-9);
+  // the correction is zero with zero slope past u1 and its slope the derivative of its offset
+  double o[3], d[3];
+  EvalSwingCorrection(c, 0.9, o);
+  EvalSwingCorrectionSlope(c, 0.9, d);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(o[i], 0.0, kExact) << i;
+    EXPECT_NEAR(d[i], 0.0, 1e-9) << i;
+  }
+  for (double v : {0.35, 0.5, 0.6}) {
+    double a[3], b[3];
+    EvalSwingCorrection(c, v - 1e-6, a);
+    EvalSwingCorrection(c, v + 1e-6, b);
+    EvalSwingCorrectionSlope(c, v, d);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR((b[i] - a[i]) / 2e-6, d[i], 1e-6) << v << " " << i;
+  }
+}
+
+GTEST_TEST(CaptureStepTest, ThePropPhaseKeepsThePlanOfTheCoMAndOfTheOldSupportFoot) {
+  Params params;
+  PhaseQueue q = SpotQueue(params, 0.3);
+  CaptureStepState state;
+  state.moved_phase = 7;
+  state.applied_x = -0.05;
+  const double planned = q.slot[0].feet.next_step.x;
+  ASSERT_TRUE(MoveLandingX(params, 0, planned + state.applied_x, 0.4, 0.0, &q));
+  // before planning the phase after the prop phase: the plan's geometry back
+  UndoCaptureStep(state, &q);
+  EXPECT_NEAR(q.slot[0].feet.next_step.x, planned, kExact);
+  const double T = params.pendulum.single_support_duration;
+  PlanThirdPhase(params, {0.0, 0.0, 0.0}, T, false, &q);
+  ASSERT_EQ(q.count, 3);
+  const PhaseQueue plan = q;
+  PropAfterCaptureStep(state, true, &q);
+  // the capture foot lands behind; the old support foot stays where it is (its step undoes the
+  // shift), so slot 2's frame and everything in it is the plan's
+  EXPECT_NEAR(q.slot[0].feet.next_step.x, planned - 0.05, kExact);
+  EXPECT_NEAR(q.slot[1].feet.next_step.x, plan.slot[1].feet.next_step.x + 0.05, kExact);
+  EXPECT_NEAR(q.slot[1].pendulum.s.x() + q.slot[2].pendulum.s.x(),
+              plan.slot[1].pendulum.s.x() + plan.slot[2].pendulum.s.x(), kExact);
+  EXPECT_NEAR(q.slot[1].pendulum.s.x() + q.slot[1].pendulum.r.x(),
+              plan.slot[1].pendulum.s.x() + plan.slot[1].pendulum.r.x(), kExact);
+  EXPECT_EQ(q.slot[2].pendulum.r.x(), plan.slot[2].pendulum.r.x());
+  EXPECT_FALSE(q.slot[1].feet.swing);  // prop_down: a double support
+  // the commanded CoM over the three phases is the plan's (slot 0's Q)
+  for (double d : {0.1, 0.3}) {
+    EXPECT_NEAR(ComAhead(q, d).x(), ComAhead(plan, d).x(), 1e-9) << d;
+  }
+}
+
+GTEST_TEST(CaptureStepTest, StartsOnceHoldsTheCorrectionForTwoPhasesAndHandsBack) {
+  Params params;
+  params.capture.step = true;
+  params.capture.threshold_x = 0.02;
+  params.capture.step_gain = 1.0;
+  PhaseQueue q = SpotQueue(params, 0.05);
+  CaptureStepState state;
+  // below the threshold: nothing
+  EXPECT_FALSE(UpdateCaptureStep(params, -0.01, -0.05, true, 10, &q, &state));
+  EXPECT_EQ(state.moved_phase, -1);
+  // invalid: nothing
+  EXPECT_FALSE(UpdateCaptureStep(params, -0.03, -0.05, false, 10, &q, &state));
+  const double planned = q.slot[0].feet.next_step.x;
+  ASSERT_TRUE(UpdateCaptureStep(params, -0.03, -0.04, true, 10, &q, &state));
+  EXPECT_EQ(state.moved_phase, 10);
+  EXPECT_EQ(state.steps, 1);
+  EXPECT_NEAR(q.slot[0].feet.next_step.x, planned - 0.04, kExact);
+  // it follows a growing capture point (by 5 mm or more), never back
+  EXPECT_FALSE(UpdateCaptureStep(params, -0.03, -0.043, true, 10, &q, &state));
+  EXPECT_TRUE(UpdateCaptureStep(params, -0.03, -0.06, true, 10, &q, &state));
+  EXPECT_NEAR(q.slot[0].feet.next_step.x, planned - 0.06, kExact);
+  EXPECT_FALSE(UpdateCaptureStep(params, -0.03, -0.02, true, 10, &q, &state));
+  EXPECT_NEAR(q.slot[0].feet.next_step.x, planned - 0.06, kExact);
+  EXPECT_TRUE(CaptureStepHoldsCorrection(state, 10));
+  EXPECT_TRUE(CaptureStepPlanning(state, 10));
+  EXPECT_TRUE(CaptureStepHoldsCorrection(state, 11));  // the prop phase
+  EXPECT_FALSE(CaptureStepPlanning(state, 11));
+  EXPECT_FALSE(CaptureStepHoldsCorrection(state, 12));
+  // two phases on the state forgets the step
+  UpdateCaptureStep(params, 0.0, 0.0, true, 12, &q, &state);
+  EXPECT_EQ(state.moved_phase, -1);
+  // switched off: never
+  params.capture.step = false;
+  PhaseQueue q2 = SpotQueue(params, 0.05);
+  CaptureStepState s2;
+  EXPECT_FALSE(UpdateCaptureStep(params, -0.05, -0.1, true, 3, &q2, &s2));
+}
+
+}  // namespace
+}  // namespace lipmwalk::engine

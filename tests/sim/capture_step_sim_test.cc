@@ -1,0 +1,91 @@
+// The capture step backward (src/core/engine/capture_step.h) on the simulated Nao (label sim,
+// about 1 s): a backward push on the spot that the closed loop does not hold without it is held
+// with it, the capture foot landing behind the other one.
+//
+// Nominal robot, seed 1, the default physics step (4 ms), stepping on the spot, a push of 0.1 s
+// towards -x at phase 0.5 of a left support phase, closed loop. Scanned in steps of 0.0625 N s
+// (doc/balance.md "The capture step"): main ef11d20 and this engine with capture.step off hold up
+// to 1.50 N s and fall from 1.5625 N s on (up to 1.875); with the capture step of
+// config/ablations/capture_step.yaml (gain 0.4 on the deviation, the faster swing, 20 mm extra
+// lift) every push from 1.375 to 1.6875 N s is held and 1.75 falls. 1.625 N s lies between. The
+// capture step is off by default (it gains 0.06-0.19 N s per case on the nominal robot, short of
+// issue 12's 1.3 x the open loop; the population measurement is in doc/balance.md): the test
+// switches it on itself. On main the key capture.step does not exist: the scenario is refused.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "common/temp_dir.h"
+#include "log_columns.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+
+namespace lipmwalk::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using lipmwalk::testing::TempDir;
+using Log = lipmwalk::sim::testing::LogColumns;
+
+constexpr double kImpulseNs = 1.625;
+
+Log RunPush(bool capture, const TempDir& dir, RunResult* result) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
+                         "closed_loop: true\n"
+                         "params: {capture: {step: "
+                      << (capture ? "true" : "false")
+                      << ", step_gain: 0.4, rate_weight: 0.0, extra_lift: 0.02, move_share: 0.5}}\n"
+                         "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
+                         "pushes:\n  - {t: 5, impulse_Ns: [-"
+                      << kImpulseNs
+                      << ", 0, 0], duration_s: 0.1, at_support: left, at_phase: 0.5}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  *result = RunScenario(LoadScenario(file.string()), o);
+  return Log(dir.path / "out" / "log.csv");
+}
+
+// The most backward landing step the engine commanded over (t0, t1) (next_step_x) [m].
+double MostBackwardStep(const Log& log, double t0, double t1) {
+  const std::vector<double> t = log.Column("time");
+  const std::vector<double> sx = log.Column("next_step_x");
+  double most = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] > t0 && t[k] < t1) most = std::min(most, sx[k]);
+  }
+  return most;
+}
+
+GTEST_TEST(CaptureStepSimTest, CaptureStepHoldsABackwardPushTheClosedLoopWithoutItDoesNot) {
+  const TempDir dir_off("capture_off"), dir_on("capture_on");
+  RunResult off, on;
+  const Log log_off = RunPush(false, dir_off, &off);
+  const Log log_on = RunPush(true, dir_on, &on);
+  EXPECT_TRUE(off.fell) << "capture.step off should not hold " << kImpulseNs << " N s backward";
+  EXPECT_FALSE(on.fell) << "capture.step on should hold " << kImpulseNs << " N s backward";
+  // stepping on the spot the steps are 0 (within the corrections' few millimetres); the capture
+  // step starts and commands one backward (8 mm here: 0.4 times the deviation). That the step's
+  // placement is not what holds the push (with capture.max_shift 5 mm the same case holds
+  // 1.6875 N s too: the correction held for two phases and the prop's double support do) is
+  // measured in doc/balance.md.
+  const double before = MostBackwardStep(log_on, 4.0, 5.0);
+  const double with = MostBackwardStep(log_on, 5.0, 5.8),
+               without = MostBackwardStep(log_off, 5.0, 5.8);
+  std::printf(
+      "most backward step: %.4f m before the push, %.4f m after it with the capture "
+      "step, %.4f m without\n",
+      before, with, without);
+  EXPECT_GT(before, -0.005);
+  EXPECT_GT(without, -0.005);
+  EXPECT_LT(with, -0.005);
+}
+
+}  // namespace
+}  // namespace lipmwalk::sim
