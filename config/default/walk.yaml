@@ -16,6 +16,7 @@ pendulum:               # paper section 2: two alternating 3D linear inverted pe
   balance_pivot_x_min: -0.015  # [m] cap on r_x (the pivot's offset from pivot_x) while the observer corrects the pendulum
   balance_pivot_x_max: 0.015   # [m]
   single_support_duration: 0.25  # [s] nominal phase duration in place; sets (x0)_y = r_y / cosh(k_y T / 2)
+  min_phase_span: 0.0   # [s] beyond the paper (issue 12, sideways maximum): the shortest walk phase Algorithm 1 may plan; a shorter timing places the landing foot further out instead (doc/balance.md "What limits the maxima"; 0 = off)
 
 stance:
   com_height: 0.262     # [m] CoM above the ground (paper section 4: knees bent at an obtuse angle)

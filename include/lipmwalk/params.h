@@ -37,6 +37,11 @@ struct PendulumParams {
   /// Nominal single support duration when walking in place; sets the lateral amplitude
   /// (x0)_y = r_y / cosh(k_y * duration / 2) [s].
   double single_support_duration = 0.25;
+  /// Beyond the paper (issue 12, the sideways maximum): the shortest span t_e − t_b of a walk
+  /// phase that Algorithm 1 may plan; where the timing comes out shorter, the landing foot is
+  /// placed further out (the inverse of Algorithm 1) so that the support change falls at the
+  /// floor and the swing foot has that long to travel [s]. 0 = off (the paper).
+  double min_phase_span = 0.0;
 };
 
 /// The posture the gait walks and stands in.
@@ -360,6 +365,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("pendulum.balance_pivot_x_min", pe.balance_pivot_x_min, ParamRange{-0.08, 0.0}, "m");
   visit("pendulum.balance_pivot_x_max", pe.balance_pivot_x_max, ParamRange{0.0, 0.08}, "m");
   visit("pendulum.single_support_duration", pe.single_support_duration, ParamRange{0.1, 1.0}, "s");
+  visit("pendulum.min_phase_span", pe.min_phase_span, ParamRange{0.0, 0.5}, "s");
 
   auto& st = p.stance;
   visit("stance.com_height", st.com_height, ParamRange{0.18, 0.31}, "m");

@@ -150,6 +150,7 @@ pendulum::StepPlanParams MakeStepPlanParams(const Params& params, double duratio
   pp.height_x = params.pendulum.height_x;
   pp.height_y = params.pendulum.height_y;
   pp.pivot_y = params.pendulum.pivot_y;
+  pp.min_phase_span = params.pendulum.min_phase_span;
   pp.single_support_duration = duration;
   pp.r_x_min = balance ? params.pendulum.balance_pivot_x_min : params.pendulum.pivot_x_min;
   pp.r_x_max = balance ? params.pendulum.balance_pivot_x_max : params.pendulum.pivot_x_max;

@@ -21,6 +21,9 @@ const char* FindInvalidStepPlanParam(const StepPlanParams& p) noexcept {
   }
   if (!(std::isfinite(p.r_x_min) && p.r_x_min <= 0.0)) return "r_x_min must be finite and <= 0";
   if (!(std::isfinite(p.r_x_max) && p.r_x_max >= 0.0)) return "r_x_max must be finite and >= 0";
+  if (!(std::isfinite(p.min_phase_span) && p.min_phase_span >= 0.0)) {
+    return "min_phase_span must be finite and >= 0";
+  }
   return nullptr;
 }
 

@@ -10,6 +10,7 @@
 //   single_support_duration  <- the phase's own nominal duration (the planner's, from
 //                               pendulum.single_support_duration and the planner's
 //                               duration_per_step_*), not the configured value itself
+//   min_phase_span           <- pendulum.min_phase_span (same meaning)
 //   r_x_min, r_x_max         <- pendulum.pivot_x_min / pivot_x_max while planning a step,
 //                               pendulum.balance_pivot_x_min / _max while the observer corrects
 //                               (paper section 3.2), or a fixed -0.05..0.07 m under both feet
@@ -44,6 +45,12 @@ struct StepPlanParams {
   /// millimeters (e.g. 4 mm)"); wider -> quicker speed changes, pivot further from the optimum.
   double r_x_min = lipmwalk::PendulumParams{}.pivot_x_min;
   double r_x_max = lipmwalk::PendulumParams{}.pivot_x_max;
+  /// Beyond the paper: the shortest span t_e − t_b of a walk phase that PlanStep plans, >= 0 [s]
+  /// (<- pendulum.min_phase_span). Where Algorithm 1 times the support change of a walk phase
+  /// that leads into a walk phase earlier, PlanStep moves the landing foot outward until the
+  /// support change falls at t_b + min_phase_span (CalcStepForSupportChange): the swing foot
+  /// gets that long, and lands wider. 0 = off (the paper's timing).
+  double min_phase_span = lipmwalk::PendulumParams{}.min_phase_span;
 };
 
 /// \brief Checks a parameter set.

@@ -40,6 +40,29 @@ bool RequestValid(const PendulumPhase& current, const StepPlanRequest& request) 
 
 }  // namespace
 
+double ApplyPhaseSpanFloor(double min_span, double t_b, const SupportChangeTimingInput& input,
+                           const SupportChangeTimingOptions& options,
+                           SupportChangeTiming* timing) noexcept {
+  if (!(min_span > 0.0) || timing->status != SupportChangeTimingStatus::kConverged ||
+      !(timing->t_e - t_b < min_span)) {
+    return input.s_next;
+  }
+  const double t_floor = t_b + min_span;
+  if (!(t_floor > 0.0)) return input.s_next;  // the floor lies before the inflection point
+  // the inverse of Algorithm 1: the step whose support change is at t_floor
+  const double s_floor = CalcStepForSupportChange(input, t_floor, nullptr);
+  // t_e grows with |d| on the side (x0)_y points to: the floor only ever moves the foot outward
+  const double outward = input.x0 > 0.0 ? 1.0 : -1.0;
+  if (!std::isfinite(s_floor) || !((s_floor - input.s_next) * outward > 0.0)) return input.s_next;
+  SupportChangeTimingInput floored = input;
+  floored.s_next = s_floor;
+  floored.t_e_guess = t_floor;
+  const SupportChangeTiming retimed = CalcSupportChangeTiming(floored, options);
+  if (retimed.status != SupportChangeTimingStatus::kConverged) return input.s_next;
+  *timing = retimed;
+  return s_floor;
+}
+
 const char* StatusName(StepPlanStatus status) noexcept {
   switch (status) {
     case StepPlanStatus::kOk:
@@ -97,6 +120,11 @@ StepPlan PlanStep(const StepPlanParams& params, const PendulumPhase& current, do
     plan.status = StepPlanStatus::kTimingFailed;
     return plan;
   }
+  // beyond the paper: the floor on a walk phase's span (the landing foot moves outward)
+  double s_y = request.s.y();
+  if (!stop && current.type == PhaseType::kWalk) {
+    s_y = ApplyPhaseSpanFloor(params.min_phase_span, current.t_b, timing_in, timing, &plan.timing);
+  }
   if (!(plan.timing.t_e > current.t)) {
     plan.status = StepPlanStatus::kSupportChangePassed;
     return plan;
@@ -132,7 +160,7 @@ StepPlan PlanStep(const StepPlanParams& params, const PendulumPhase& current, do
   next.t = next.t_b;
   next.t_e = stop ? 0.0 : -next.t_b;
   // the achieved step; in y the eq. (4) residual moves the foot, so the CoM stays continuous
-  next.s = {plan.sagittal.s_next, request.s.y() - plan.timing.residual_position};
+  next.s = {plan.sagittal.s_next, s_y - plan.timing.residual_position};
   plan.next = next;
   plan.s = next.s;
   plan.status = StepPlanStatus::kOk;

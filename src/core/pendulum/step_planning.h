@@ -58,13 +58,35 @@ struct StepPlan {
   SagittalPivot sagittal;      ///< system (9)'s report (capped flag, v_end, status)
 };
 
+/// \brief Beyond the paper: the floor on a walk phase's span t_e − t_b (issue 12's sideways
+/// maximum: at wide sideways steps Algorithm 1 leaves the swing foot too little time to travel).
+///
+/// Where the converged *timing ends the phase (which began at t_b) before t_b + min_span, the
+/// step s̄_y is moved outward to the one whose support change lies at the floor (the inverse of
+/// Algorithm 1, CalcStepForSupportChange: eqs. (4), (6) solved for s̄_y) and Algorithm 1 is run
+/// again from it, so that *timing is its report. Moving the landing foot outward lengthens the
+/// phase (t_e grows monotonically with the foot distance |r̄_y + s̄_y − r_y| on the side (x0)_y
+/// points to), so the floor never moves the foot inward.
+/// @param min_span  the floor [s]; <= 0 leaves everything unchanged
+/// @param t_b       the begin of the current phase [s]
+/// @param input     Algorithm 1's input as planned (s_next the requested step)
+/// @param options   Algorithm 1's stopping rule
+/// @param timing    in: Algorithm 1's converged report for input; out: the report at the floor
+/// @retval the step s̄_y to plan with [m]: input.s_next where the floor does not bind (or the
+///         floor lies at or before the inflection point t = 0, or the re-timing fails).
+double ApplyPhaseSpanFloor(double min_span, double t_b, const SupportChangeTimingInput& input,
+                           const SupportChangeTimingOptions& options,
+                           SupportChangeTiming* timing) noexcept;
+
 /// \brief Plans the support change and the next phase from the current phase, whose CoM x state
 /// at current.t is given (e.g. the observer's estimate, section 3.2).
 ///
 /// Algorithm 1 (guess: GuessSupportChangeTime) gives t_e and t̄_b from the current lateral
 /// pendulum, the next one and s̄_y; system (9) with the cap [params.r_x_min, params.r_x_max] gives
-/// r_x and the x pendulums for s̄_x (the to-rest variant when next_type is kStop). Planning from a
-/// kStop phase continues its pendulum through the inflection point (it becomes a walk phase).
+/// r_x and the x pendulums for s̄_x (the to-rest variant when next_type is kStop). Between two
+/// walk phases, params.min_phase_span floors the current phase's span (ApplyPhaseSpanFloor).
+/// Planning from a kStop phase continues its pendulum through the inflection point (it becomes a
+/// walk phase).
 ///
 /// @param params   pendulum parameters for the next phase (heights, pivot, nominal duration) and
 ///                 the cap on the current r_x; the current phase keeps its own k, r_y and (x0)_y

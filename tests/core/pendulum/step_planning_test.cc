@@ -279,6 +279,80 @@ GTEST_TEST(StepPlanningTest, WalkingInPlaceTakesTheNominalDuration) {
   EXPECT_NEAR(plan.s.norm(), 0.0, 1e-12);
 }
 
+// Walking in place, mirrored pendulums: a nominal 0.25 s phase (t_b = −0.125 s).
+PendulumPhase InPlacePhase(const StepPlanParams& params) {
+  PendulumPhase current = MakeStartPhase(params, SupportLeg::kRight);
+  current.type = PhaseType::kWalk;
+  current.x0.y() = CalcAmplitudeY(params);
+  current.t_b = -params.single_support_duration / 2.0;
+  current.t = -0.1;
+  return current;
+}
+
+// The span floor (pendulum.min_phase_span) against the closed form of mirrored pendulums: with
+// (x̄0)_y = −(x0)_y = −A, eq. (6) gives t̄_b = −t_e and eq. (4) the foot distance
+// r̄_y + s̄_y − r_y = 2 A cosh(k_y t_e). A floor of 0.30 s on a phase that began at −0.125 s puts
+// the support change at t_e = 0.175 s and the left foot out by 2 A cosh(0.175 k_y) − 2 r_y.
+GTEST_TEST(StepPlanningTest, SpanFloorMovesTheLandingFootOutToTheClosedForm) {
+  StepPlanParams params;
+  params.min_phase_span = 0.30;
+  const PendulumPhase current = InPlacePhase(params);
+  StepPlanRequest request;
+  request.next_support = SupportLeg::kLeft;
+  const StepPlan plan = PlanStep(params, current, request);
+  ASSERT_EQ(plan.status, StepPlanStatus::kOk);
+  const double k = CalcPendulumConstant(params.gravity, params.height_y);
+  const double a = CalcAmplitudeY(params);
+  const double t_e = current.t_b + 0.30;
+  EXPECT_NEAR(plan.current.t_e, t_e, 1e-9);
+  EXPECT_NEAR(plan.current.t_e - plan.current.t_b, 0.30, 1e-9);
+  EXPECT_NEAR(plan.next.t_b, -t_e, 1e-9);
+  const double s_y = 2.0 * a * std::cosh(k * t_e) - 2.0 * params.pivot_y;
+  EXPECT_GT(s_y, 0.005);  // outward (left), by millimetres at least
+  EXPECT_NEAR(plan.s.y(), s_y, 1e-9);
+  EXPECT_NEAR(plan.next.s.y(), s_y, 1e-9);
+  // the CoM is continuous across the support change (eqs. (4), (5), Q̄ = Q − s̄)
+  const ComState end = CalcComState(plan.current, plan.current.t_e);
+  const ComState begin = CalcComState(plan.next, plan.next.t_b);
+  EXPECT_NEAR(end.p_QC.y() - plan.s.y(), begin.p_QC.y(), 1e-9);
+  EXPECT_NEAR(end.v_QC.y(), begin.v_QC.y(), 1e-9);
+}
+
+// Where the paper's timing is already longer than the floor, or the floor is off, or the next
+// phase is a stop, the plan is the paper's to the bit.
+GTEST_TEST(StepPlanningTest, SpanFloorThatDoesNotBindChangesNothing) {
+  const StepPlanParams paper;
+  const PendulumPhase current = InPlacePhase(paper);
+  for (const PhaseType type : {PhaseType::kWalk, PhaseType::kStop}) {
+    StepPlanRequest request;
+    request.next_support = SupportLeg::kLeft;
+    request.next_type = type;
+    request.s = {0.03, 0.02};
+    const StepPlan reference = PlanStep(paper, current, request);
+    ASSERT_EQ(reference.status, StepPlanStatus::kOk);
+    const double span = reference.current.t_e - reference.current.t_b;
+    // below the span, and for a stop above it too
+    for (const double floor : {0.0, span - 0.01, type == PhaseType::kStop ? span + 0.1 : 0.0}) {
+      StepPlanParams params = paper;
+      params.min_phase_span = floor;
+      const StepPlan plan = PlanStep(params, current, request);
+      ASSERT_EQ(plan.status, StepPlanStatus::kOk);
+      EXPECT_EQ(plan.current.t_e, reference.current.t_e) << floor;
+      EXPECT_EQ(plan.s.y(), reference.s.y()) << floor;
+      EXPECT_EQ(plan.s.x(), reference.s.x()) << floor;
+    }
+  }
+}
+
+// A negative floor is rejected as a parameter error.
+GTEST_TEST(StepPlanningTest, NegativeSpanFloorIsInvalid) {
+  StepPlanParams params;
+  params.min_phase_span = -0.1;
+  EXPECT_NE(FindInvalidStepPlanParam(params), nullptr);
+  params.min_phase_span = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(FindInvalidStepPlanParam(params), nullptr);
+}
+
 // From stand to a constant speed: the cap limits each phase's speed change, the speed ramps up,
 // and once it is reached the walk uses the optimal pivot and the requested step (section 2.3).
 GTEST_TEST(StepPlanningTest, ConstantSpeedConvergesToTheOptimalPivot) {
