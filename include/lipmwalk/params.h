@@ -91,6 +91,12 @@ struct BodyMotionParams {
   /// *Estimated* choice: about half the slowest head or arm joint's no-load speed (6.47 rad/s,
   /// data/nao/nao_model.json), so the ramp is one every one of those motors can follow.
   double upper_body_speed = 3.0;
+  /// Beyond the paper (issue 12, the sideways maximum; doc/balance.md "What limits the maxima"):
+  /// the torso roll fades linearly to 0 as the soles' lateral distance grows from the stance's
+  /// 2 stance.foot_y to 2 stance.foot_y + this. At wide sideways steps the soles' middle jumps
+  /// with the swing foot and the roll swings between its clips every phase, rocking the robot
+  /// over [m]. 0 = off (the roll at every width).
+  double torso_roll_fade_spread = 0.0;
 };
 
 /// Walk request -> steps.
@@ -393,6 +399,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("body_motion.arm_swing_per_step", bm.arm_swing_per_step, ParamRange{-10.0, 10.0}, "rad/m");
   visit("body_motion.com_lift", bm.com_lift, ParamRange{-0.01, 0.01}, "m");
   visit("body_motion.upper_body_speed", bm.upper_body_speed, ParamRange{0.1, 10.0}, "rad/s");
+  visit("body_motion.torso_roll_fade_spread", bm.torso_roll_fade_spread, ParamRange{0.0, 0.3}, "m");
 
   auto& pl = p.planner;
   visit("planner.max_speed_forward", pl.max_speed_forward, ParamRange{0.0, 0.6}, "m/s");

@@ -19,10 +19,15 @@ Eigen::Isometry3d ToIsometry(const SolePose& pose) {
   return X;
 }
 
-double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target) {
+double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target,
+                     double stance_width) {
   const double offset = target.p_FC.y() - 0.5 * (target.left.y + target.right.y);
-  return std::clamp(-params.torso_roll_per_com_offset * offset, -params.max_torso_roll,
-                    params.max_torso_roll);
+  const double roll = std::clamp(-params.torso_roll_per_com_offset * offset, -params.max_torso_roll,
+                                 params.max_torso_roll);
+  if (!(params.torso_roll_fade_spread > 0.0)) return roll;
+  // the fade over the soles' spread beyond the stance's width (wide sideways steps)
+  const double spread = std::abs(target.left.y - target.right.y) - stance_width;
+  return roll * std::clamp(1.0 - spread / params.torso_roll_fade_spread, 0.0, 1.0);
 }
 
 void SetArmsAndHead(const StanceParams& stance, double arm_swing, JointArray* q) {

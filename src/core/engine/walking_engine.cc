@@ -970,7 +970,8 @@ struct WalkingEngine::Impl {
     target->p_FC.z() += heat_relief.raise_m;
     target->torso_yaw = 0.5 * (target->left.yaw + target->right.yaw);
     target->torso_pitch = params.stance.torso_pitch;
-    target->torso_roll = engine::CalcTorsoRoll(params.body_motion, *target);
+    target->torso_roll =
+        engine::CalcTorsoRoll(params.body_motion, *target, 2.0 * params.stance.foot_y);
     target->arm_swing =
         params.body_motion.arm_swing_per_step * 0.5 * (target->right.x - target->left.x);
     UpdateUpperBody(target->arm_swing);

@@ -58,8 +58,8 @@ GTEST_TEST(PostureTest, TorsoRollLeansTowardsTheCom) {
   PostureTarget t;
   t.left.y = 0.05;
   t.right.y = -0.05;
-  t.p_FC.y() = 0.01;                             // CoM 1 cm towards the left foot
-  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t), -0.02);  // negative roll: the left side goes down
+  t.p_FC.y() = 0.01;                                  // CoM 1 cm towards the left foot
+  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t, 0.1), -0.02);  // negative roll: the left side goes down
 }
 
 // The roll is clipped to body_motion.max_torso_roll, both ways (the gain alone would ask for
@@ -72,11 +72,36 @@ GTEST_TEST(PostureTest, TorsoRollIsClipped) {
   t.left.y = 0.05;
   t.right.y = -0.05;
   t.p_FC.y() = 0.03;
-  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t), -0.08);
+  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t, 0.1), -0.08);
   t.p_FC.y() = -0.03;
-  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t), 0.08);
+  EXPECT_DOUBLE_EQ(CalcTorsoRoll(p, t, 0.1), 0.08);
   t.p_FC.y() = 0.01;  // inside the clip: the gain's roll
-  EXPECT_NEAR(CalcTorsoRoll(p, t), -0.06, 1e-12);
+  EXPECT_NEAR(CalcTorsoRoll(p, t, 0.1), -0.06, 1e-12);
+}
+
+// The fade over the soles' spread (body_motion.torso_roll_fade_spread): full at the stance's
+// width, linear to 0 at the width plus the fade, 0 beyond; off (0) the roll at every width.
+GTEST_TEST(PostureTest, TorsoRollFadesWithTheSolesSpread) {
+  BodyMotionParams p;
+  p.torso_roll_per_com_offset = 2.0;
+  p.max_torso_roll = 0.08;
+  PostureTarget t;
+  t.right.y = -0.05;
+  t.p_FC.y() = 0.01;  // 1 cm left of the middle (the middle moves with the left foot below)
+  const auto roll_at = [&](double left_y) {
+    t.left.y = left_y;
+    t.p_FC.y() = 0.5 * (t.left.y + t.right.y) + 0.01;
+    return CalcTorsoRoll(p, t, 0.1);
+  };
+  EXPECT_DOUBLE_EQ(roll_at(0.05), -0.02);  // fade off
+  EXPECT_DOUBLE_EQ(roll_at(0.20), -0.02);
+  p.torso_roll_fade_spread = 0.06;
+  EXPECT_DOUBLE_EQ(roll_at(0.05), -0.02);            // the stance's width: full
+  EXPECT_NEAR(roll_at(0.08), -0.02 * 0.5, 1e-12);    // 3 of 6 cm wider: half
+  EXPECT_NEAR(roll_at(0.095), -0.02 * 0.25, 1e-12);  // 4.5 of 6 cm: a quarter
+  EXPECT_EQ(roll_at(0.11), 0.0);                     // at the fade's end
+  EXPECT_EQ(roll_at(0.20), 0.0);                     // beyond
+  EXPECT_DOUBLE_EQ(roll_at(0.04), -0.02);            // narrower than the stance: full
 }
 
 GTEST_TEST(PostureTest, StiffnessByGroup) {
