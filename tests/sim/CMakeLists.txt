@@ -5,7 +5,7 @@ set(_sim_tests
   runner_test scenario_test robot_variation_test sensors_test servo_test simulator_test thermal_test
   timestep_test stand_controller_test video_test walk_scenarios_test sim_record_test
   excite_controller_test csv_format_test engine_stability_test push_reaction_sim_test
-  odometry_sim_test slow_loop_sim_test turn_limit_sim_test)
+  odometry_sim_test slow_loop_sim_test turn_limit_sim_test sideways_roll_fade_sim_test)
 foreach(_t IN LISTS _sim_tests)
   lipmwalk_add_test(NAME ${_t} SOURCES ${_t}.cc LIBS lipmwalk_sim LABELS sim)
 endforeach()

@@ -1,0 +1,66 @@
+// The torso roll's fade over the soles' spread (body_motion.torso_roll_fade_spread,
+// src/core/engine/posture.h) on the simulated Nao (label sim, about 2 s): walking sideways at
+// 0.16 m/s with the balance protocol's raised sideways limits (planner.max_speed_sideways
+// 0.24 m/s, max_step_sideways 0.15 m: the ramp's), the nominal robot holds the walk with the fade
+// and walks faster sideways than the 0.118 m/s maximum it reached without it.
+//
+// Measured (nominal robot, seeds 1 and 2, the default 4 ms physics step, closed loop, stand 1 s,
+// walk 13 s, the mean true y speed over 4-14 s; doc/balance.md "What limits the maxima"): with
+// the fade off (90c1194's behaviour: the key does not exist there, so this test fails) the robot
+// falls 3.1 s into the walk (seed 1), its torso rolling −0.29..+0.12 rad and a joint target
+// rate-limited in 41 % of the cycles from 1.7 to 3.9 s; with the fade at 0.06 m it holds, 0.148 m/s
+// (seeds 1 and 2), the torso within −0.06..+0.09 rad, rate-limited in 20-27 % of those cycles.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "common/temp_dir.h"
+#include "log_columns.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+
+namespace lipmwalk::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using lipmwalk::testing::TempDir;
+using Log = lipmwalk::sim::testing::LogColumns;
+
+// The mean true y speed over [4 s, 14 s] of a sideways walk at 0.16 m/s [m/s].
+double SidewaysSpeed(int seed, const TempDir& dir, bool* fell) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 14\nseed: " << seed
+                      << "\nnoise: default\nclosed_loop: true\n"
+                         "params: {planner: {max_speed_sideways: 0.24, max_step_sideways: 0.15}, "
+                         "body_motion: {torso_roll_fade_spread: 0.06}}\n"
+                         "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0.16, vtheta: 0}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  *fell = RunScenario(LoadScenario(file.string()), o).fell;
+  const Log log(dir.path / "out" / "log.csv");
+  const std::vector<double> t = log.Column("time"), y = log.Column("gt_y");
+  std::size_t begin = 0;
+  while (begin < t.size() && t[begin] < 4.0) ++begin;
+  if (begin + 1 >= t.size()) return 0.0;
+  return (y.back() - y[begin]) / (t.back() - t[begin]);
+}
+
+GTEST_TEST(SidewaysRollFadeSimTest, NominalRobotHoldsTheSidewaysSpeedItFellAt) {
+  for (const int seed : {1, 2}) {
+    const TempDir dir("sideways_" + std::to_string(seed));
+    bool fell = true;
+    const double v = SidewaysSpeed(seed, dir, &fell);
+    std::printf("seed %d: %.3f m/s at a 0.16 m/s request, %s\n", seed, v, fell ? "fell" : "held");
+    EXPECT_FALSE(fell) << seed;
+    // above the 0.118 m/s the nominal robot's sideways ramp reached without the fade
+    EXPECT_GT(v, 0.13) << seed;
+  }
+}
+
+}  // namespace
+}  // namespace lipmwalk::sim
