@@ -97,6 +97,9 @@ struct BodyMotionParams {
   /// with the swing foot and the roll swings between its clips every phase, rocking the robot
   /// over [m]. 0 = off (the roll at every width).
   double torso_roll_fade_spread = 0.0;
+  /// Where that fade begins: the soles' lateral distance beyond 2 stance.foot_y up to which the
+  /// roll stays whole [m], >= 0.
+  double torso_roll_fade_start = 0.0;
 };
 
 /// Walk request -> steps.
@@ -400,6 +403,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("body_motion.com_lift", bm.com_lift, ParamRange{-0.01, 0.01}, "m");
   visit("body_motion.upper_body_speed", bm.upper_body_speed, ParamRange{0.1, 10.0}, "rad/s");
   visit("body_motion.torso_roll_fade_spread", bm.torso_roll_fade_spread, ParamRange{0.0, 0.3}, "m");
+  visit("body_motion.torso_roll_fade_start", bm.torso_roll_fade_start, ParamRange{0.0, 0.3}, "m");
 
   auto& pl = p.planner;
   visit("planner.max_speed_forward", pl.max_speed_forward, ParamRange{0.0, 0.6}, "m/s");

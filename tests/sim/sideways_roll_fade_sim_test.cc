@@ -6,10 +6,10 @@
 //
 // Measured (nominal robot, seeds 1 and 2, the default 4 ms physics step, closed loop, stand 1 s,
 // walk 13 s, the mean true y speed over 4-14 s; doc/balance.md "What limits the maxima"): with
-// the fade off (90c1194's behaviour: the key does not exist there, so this test fails) the robot
-// falls 3.1 s into the walk (seed 1), its torso rolling −0.29..+0.12 rad and a joint target
-// rate-limited in 41 % of the cycles from 1.7 to 3.9 s; with the fade at 0.06 m it holds, 0.148 m/s
-// (seeds 1 and 2), the torso within −0.06..+0.09 rad, rate-limited in 20-27 % of those cycles.
+// the fade off (90c1194's behaviour: the keys do not exist there, so this test fails) the robot
+// falls 3.1 s into the walk (seed 1), its torso rolling -0.29..+0.12 rad and a joint target
+// rate-limited in 41 % of the cycles from 1.7 to 3.9 s; with the fade from 5 cm beyond the stance
+// width over 4 cm it holds, 0.151 m/s (seeds 1 and 2).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -33,12 +33,13 @@ using Log = lipmwalk::sim::testing::LogColumns;
 // The mean true y speed over [4 s, 14 s] of a sideways walk at 0.16 m/s [m/s].
 double SidewaysSpeed(int seed, const TempDir& dir, bool* fell) {
   const fs::path file = dir.path / "s.yaml";
-  std::ofstream(file) << "robot: nao_v6\nduration_s: 14\nseed: " << seed
-                      << "\nnoise: default\nclosed_loop: true\n"
-                         "params: {planner: {max_speed_sideways: 0.24, max_step_sideways: 0.15}, "
-                         "body_motion: {torso_roll_fade_spread: 0.06}}\n"
-                         "commands:\n  - {t: 0, mode: stand}\n"
-                         "  - {t: 1, mode: speed, vx: 0, vy: 0.16, vtheta: 0}\n";
+  std::ofstream(file)
+      << "robot: nao_v6\nduration_s: 14\nseed: " << seed
+      << "\nnoise: default\nclosed_loop: true\n"
+         "params: {planner: {max_speed_sideways: 0.24, max_step_sideways: 0.15}, "
+         "body_motion: {torso_roll_fade_spread: 0.04, torso_roll_fade_start: 0.05}}\n"
+         "commands:\n  - {t: 0, mode: stand}\n"
+         "  - {t: 1, mode: speed, vx: 0, vy: 0.16, vtheta: 0}\n";
   RunOptions o;
   o.out_dir = (dir.path / "out").string();
   *fell = RunScenario(LoadScenario(file.string()), o).fell;

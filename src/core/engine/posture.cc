@@ -26,7 +26,8 @@ double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target
                                  params.max_torso_roll);
   if (!(params.torso_roll_fade_spread > 0.0)) return roll;
   // the fade over the soles' spread beyond the stance's width (wide sideways steps)
-  const double spread = std::abs(target.left.y - target.right.y) - stance_width;
+  const double spread =
+      std::abs(target.left.y - target.right.y) - stance_width - params.torso_roll_fade_start;
   return roll * std::clamp(1.0 - spread / params.torso_roll_fade_spread, 0.0, 1.0);
 }
 

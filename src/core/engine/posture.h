@@ -48,7 +48,8 @@ Eigen::Matrix3d TorsoRotation(double roll, double pitch, double yaw);
 /// The torso roll tied to the lateral CoM shift (paper section 4): −gain times the CoM's lateral
 /// offset from the middle between the soles [rad], clipped to ±params.max_torso_roll. Beyond the
 /// paper: with params.torso_roll_fade_spread > 0 the roll is scaled by
-/// clamp(1 − (|left.y − right.y| − stance_width) / torso_roll_fade_spread, 0, 1), the soles'
+/// clamp(1 − (|left.y − right.y| − stance_width − torso_roll_fade_start) / torso_roll_fade_spread,
+/// 0, 1), the soles'
 /// lateral distance in F against the stance's stance_width = 2 stance.foot_y [m].
 double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target,
                      double stance_width);

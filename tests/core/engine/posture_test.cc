@@ -102,6 +102,13 @@ GTEST_TEST(PostureTest, TorsoRollFadesWithTheSolesSpread) {
   EXPECT_EQ(roll_at(0.11), 0.0);                     // at the fade's end
   EXPECT_EQ(roll_at(0.20), 0.0);                     // beyond
   EXPECT_DOUBLE_EQ(roll_at(0.04), -0.02);            // narrower than the stance: full
+  // with a start, the same fade shifted: whole up to 5 cm wider than the stance
+  p.torso_roll_fade_start = 0.05;
+  p.torso_roll_fade_spread = 0.04;
+  EXPECT_DOUBLE_EQ(roll_at(0.10), -0.02);          // 5 cm wider: still whole
+  EXPECT_NEAR(roll_at(0.12), -0.02 * 0.5, 1e-12);  // 7 cm: halfway through the 4 cm fade
+  EXPECT_NEAR(roll_at(0.14), 0.0, 1e-15);          // 9 cm: faded (to rounding)
+  EXPECT_EQ(roll_at(0.15), 0.0);                   // beyond
 }
 
 GTEST_TEST(PostureTest, StiffnessByGroup) {
