@@ -92,10 +92,11 @@ struct BodyMotionParams {
   /// data/nao/nao_model.json), so the ramp is one every one of those motors can follow.
   double upper_body_speed = 3.0;
   /// Beyond the paper (issue 12, the sideways maximum; doc/balance.md "What limits the maxima"):
-  /// the torso roll fades linearly to 0 as the soles' lateral distance grows from the stance's
-  /// 2 stance.foot_y to 2 stance.foot_y + this. At wide sideways steps the soles' middle jumps
-  /// with the swing foot and the roll swings between its clips every phase, rocking the robot
-  /// over [m]. 0 = off (the roll at every width).
+  /// the torso roll fades linearly to 0 as the soles' lateral distance grows from
+  /// 2 stance.foot_y + torso_roll_fade_start to that + this. At wide sideways steps the soles'
+  /// middle jumps with the swing foot and the roll swings between its clips every phase, rocking
+  /// the robot over [m]. 0 = off (the roll at every width; the default: at 0.04 m from 0.05 m the
+  /// nominal robot holds 0.16 m/s sideways, but a (−0.155, −0.085) m/s request falls).
   double torso_roll_fade_spread = 0.0;
   /// Where that fade begins: the soles' lateral distance beyond 2 stance.foot_y up to which the
   /// roll stays whole [m], >= 0.

@@ -85,6 +85,8 @@ GTEST_TEST(PostureTest, TorsoRollFadesWithTheSolesSpread) {
   BodyMotionParams p;
   p.torso_roll_per_com_offset = 2.0;
   p.max_torso_roll = 0.08;
+  p.torso_roll_fade_spread = 0.0;  // off
+  p.torso_roll_fade_start = 0.0;
   PostureTarget t;
   t.right.y = -0.05;
   t.p_FC.y() = 0.01;  // 1 cm left of the middle (the middle moves with the left foot below)
