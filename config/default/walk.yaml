@@ -16,6 +16,7 @@ pendulum:               # paper section 2: two alternating 3D linear inverted pe
   balance_pivot_x_min: -0.015  # [m] cap on r_x (the pivot's offset from pivot_x) while the observer corrects the pendulum
   balance_pivot_x_max: 0.015   # [m]
   single_support_duration: 0.25  # [s] nominal phase duration in place; sets (x0)_y = r_y / cosh(k_y T / 2)
+  min_phase_span: 0.0   # [s] beyond the paper (issue 12, sideways maximum): the shortest walk phase Algorithm 1 may plan; a shorter timing places the landing foot further out instead (doc/balance.md "What limits the maxima"; 0 = off)
 
 stance:
   com_height: 0.262     # [m] CoM above the ground (paper section 4: knees bent at an obtuse angle)
@@ -42,6 +43,8 @@ body_motion:
   arm_swing_per_step: 5.0         # [rad/m] shoulder pitch swing per metre of step x
   com_lift: 0.0                   # [m] CoM raised at mid-phase relative to the support change
   upper_body_speed: 3.0           # [rad/s] requested head and arm angles are approached at most this fast
+  torso_roll_fade_spread: 0.0     # [m] beyond the paper (issue 12, sideways maximum): the torso roll fades to 0 as the soles' lateral distance grows by this beyond the stance's 2 foot_y (doc/balance.md "What limits the maxima"; 0 = off)
+  torso_roll_fade_start: 0.0      # [m] the fade begins this far beyond the stance's width (the roll whole up to it)
 
 planner:                         # walk request -> steps
   max_speed_forward: 0.30        # [m/s]

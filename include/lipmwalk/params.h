@@ -37,6 +37,11 @@ struct PendulumParams {
   /// Nominal single support duration when walking in place; sets the lateral amplitude
   /// (x0)_y = r_y / cosh(k_y * duration / 2) [s].
   double single_support_duration = 0.25;
+  /// Beyond the paper (issue 12, the sideways maximum): the shortest span t_e − t_b of a walk
+  /// phase that Algorithm 1 may plan; where the timing comes out shorter, the landing foot is
+  /// placed further out (the inverse of Algorithm 1) so that the support change falls at the
+  /// floor and the swing foot has that long to travel [s]. 0 = off (the paper).
+  double min_phase_span = 0.0;
 };
 
 /// The posture the gait walks and stands in.
@@ -86,6 +91,16 @@ struct BodyMotionParams {
   /// *Estimated* choice: about half the slowest head or arm joint's no-load speed (6.47 rad/s,
   /// data/nao/nao_model.json), so the ramp is one every one of those motors can follow.
   double upper_body_speed = 3.0;
+  /// Beyond the paper (issue 12, the sideways maximum; doc/balance.md "What limits the maxima"):
+  /// the torso roll fades linearly to 0 as the soles' lateral distance grows from
+  /// 2 stance.foot_y + torso_roll_fade_start to that + this. At wide sideways steps the soles'
+  /// middle jumps with the swing foot and the roll swings between its clips every phase, rocking
+  /// the robot over [m]. 0 = off (the roll at every width; the default: at 0.04 m from 0.05 m the
+  /// nominal robot holds 0.16 m/s sideways, but a (−0.155, −0.085) m/s request falls).
+  double torso_roll_fade_spread = 0.0;
+  /// Where that fade begins: the soles' lateral distance beyond 2 stance.foot_y up to which the
+  /// roll stays whole [m], >= 0.
+  double torso_roll_fade_start = 0.0;
 };
 
 /// Walk request -> steps.
@@ -397,6 +412,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("pendulum.balance_pivot_x_min", pe.balance_pivot_x_min, ParamRange{-0.08, 0.0}, "m");
   visit("pendulum.balance_pivot_x_max", pe.balance_pivot_x_max, ParamRange{0.0, 0.08}, "m");
   visit("pendulum.single_support_duration", pe.single_support_duration, ParamRange{0.1, 1.0}, "s");
+  visit("pendulum.min_phase_span", pe.min_phase_span, ParamRange{0.0, 0.5}, "s");
 
   auto& st = p.stance;
   visit("stance.com_height", st.com_height, ParamRange{0.18, 0.31}, "m");
@@ -424,6 +440,8 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("body_motion.arm_swing_per_step", bm.arm_swing_per_step, ParamRange{-10.0, 10.0}, "rad/m");
   visit("body_motion.com_lift", bm.com_lift, ParamRange{-0.01, 0.01}, "m");
   visit("body_motion.upper_body_speed", bm.upper_body_speed, ParamRange{0.1, 10.0}, "rad/s");
+  visit("body_motion.torso_roll_fade_spread", bm.torso_roll_fade_spread, ParamRange{0.0, 0.3}, "m");
+  visit("body_motion.torso_roll_fade_start", bm.torso_roll_fade_start, ParamRange{0.0, 0.3}, "m");
 
   auto& pl = p.planner;
   visit("planner.max_speed_forward", pl.max_speed_forward, ParamRange{0.0, 0.6}, "m/s");
