@@ -316,11 +316,16 @@ struct WalkingEngine::Impl {
 
   // The window over which a swing foot turns by `rotation` in a phase of `duration`.
   engine::TurnWindow TurnWindowFor(double rotation, double duration) const {
-    const double hip_speed = max_joint_step[Index(Joint::kLHipYawPitch)] / params.cycle_time;
-    // both legs yaw by q cos b for a HipYawPitch angle q (b the axes' tilt from the vertical)
-    const double yaw_per_hip_angle = 2.0 * std::cos(model.leg.hip_axis_tilt);
-    return engine::CalcTurnWindow(params.swing, rotation, duration, hip_speed, yaw_per_hip_angle);
+    return engine::CalcTurnWindow(params.swing, rotation, duration, HipYawPitchSpeed(),
+                                  YawPerHipAngle());
   }
+  // The HipYawPitch motor's no-load speed [rad/s] (the fastest a target may move).
+  double HipYawPitchSpeed() const {
+    return max_joint_step[Index(Joint::kLHipYawPitch)] / params.cycle_time;
+  }
+  // The feet's relative yaw per radian of HipYawPitch: both legs yaw by q cos b for a HipYawPitch
+  // angle q (b the axes' tilt from the vertical) [-].
+  double YawPerHipAngle() const { return 2.0 * std::cos(model.leg.hip_axis_tilt); }
   engine::TurnWindow NominalTurnWindow() const { return TurnWindowFor(0.0, NominalDuration()); }
 
   // Lift, sole pitch and turn window of a swing phase from its landing step.
@@ -552,9 +557,8 @@ struct WalkingEngine::Impl {
     // turns slower)
     if (request.mode == WalkRequest::Mode::kSpeed && request.speed.theta != 0.0 &&
         params.reaction.turn_rate_share > 0.0) {
-      const double hip_speed = max_joint_step[Index(Joint::kLHipYawPitch)] / params.cycle_time;
       const double hip_rate =
-          engine::HipTurnRate(params.swing, hip_speed, 2.0 * std::cos(model.leg.hip_axis_tilt));
+          engine::HipTurnRate(params.swing, HipYawPitchSpeed(), YawPerHipAngle());
       request.speed.theta =
           engine::ClipTurnRate(request.speed.theta, params.reaction.turn_rate_share, hip_rate);
     }
