@@ -15,8 +15,6 @@ using pendulum::PhaseType;
 // The landing target follows the capture point in steps of at least this (one change per few
 // cycles while the deviation grows, none from noise) [m].
 constexpr double kMinShiftChange = 0.005;
-// The leg's reach as a multiple of the planner's step limits (ApplyPlan's bound) [-].
-constexpr double kReach = 1.5;
 
 // The swing being commanded: slot 0's while the commanded time t + delay is in the in-sync phase,
 // slot 1's once it has crossed the support change; its progress at the commanded time. False
@@ -40,13 +38,6 @@ bool CommandedSwing(const Params& params, const PhaseQueue& q, int* c, double* u
 
 }  // namespace
 
-double CapturePoint(double x, double xd, double k) noexcept { return x + xd / k; }
-
-Eigen::Vector2d LipmState(double x, double xd, double k, double t) noexcept {
-  const double c = std::cosh(k * t), s = std::sinh(k * t);
-  return {x * c + xd / k * s, x * k * s + xd * c};
-}
-
 bool CaptureStepWanted(const CaptureParams& params, double e, double xi) noexcept {
   if (!params.step || !std::isfinite(e) || !std::isfinite(xi)) return false;
   const double th = params.threshold_x;
@@ -57,8 +48,8 @@ bool CaptureStepWanted(const CaptureParams& params, double e, double xi) noexcep
 double CaptureLandingX(const Params& params, double planned_x, double xi) noexcept {
   const CaptureParams& cp = params.capture;
   const double shift = std::clamp(cp.step_gain * xi, -cp.max_shift, cp.max_shift);
-  return std::clamp(planned_x + shift, -kReach * params.planner.max_step_backward,
-                    kReach * params.planner.max_step_forward);
+  return std::clamp(planned_x + shift, -kStepReachRatio * params.planner.max_step_backward,
+                    kStepReachRatio * params.planner.max_step_forward);
 }
 
 bool MoveLandingX(const Params& params, int c, double step_x, double u, double extra_lift,

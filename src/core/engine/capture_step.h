@@ -47,8 +47,6 @@
 // (the open loop does not observe the push).
 #pragma once
 
-#include <Eigen/Core>
-
 #include "core/engine/phase_queue.h"
 #include "lipmwalk/params.h"
 
@@ -63,13 +61,6 @@ struct CaptureStepState {
   double applied_x = 0.0;  ///< the shift taken so far [m]
   int steps = 0;           ///< capture steps started since the walk began (for tests, the log)
 };
-
-/// The capture point x + ẋ / k of a 3D-LIPM state [m] (k = sqrt(g / h) > 0 [1/s]).
-double CapturePoint(double x, double xd, double k) noexcept;
-
-/// The 3D-LIPM state after time t from (x, ẋ) about a pivot at 0 (eqs. (1), (2) of the paper):
-/// x(t) = x cosh(kt) + ẋ/k sinh(kt), ẋ(t) = x k sinh(kt) + ẋ cosh(kt). [m], [m/s].
-Eigen::Vector2d LipmState(double x, double xd, double k, double t) noexcept;
 
 /// Whether the deviation e and its capture point deviation xi (x axis, [m]) start a capture step:
 /// both beyond capture.threshold_x backward (e, xi < 0) with capture.step, or forward with

@@ -65,10 +65,10 @@ bool StopRestsOverFeet(const PendulumPhase& stop) {
 void ApplyPlan(const Params& params, int i, const StepPlan& plan, double theta, PhaseQueue* q) {
   q->slot[i].pendulum = plan.current;
   PendulumPhase next = plan.next.type == PhaseType::kStop ? StopPhaseOf(plan) : plan.next;
-  // the leg's reach bounds the step (1.5 times the planner's limits, room for balance steps); what
-  // lies beyond moves the next pivot instead, so the CoM stays continuous (eq. (7): r̄ + s̄)
-  const double reach_min = -1.5 * params.planner.max_step_backward;
-  const double reach_max = 1.5 * params.planner.max_step_forward;
+  // the leg's reach bounds the step (kStepReachRatio); what lies beyond moves the next pivot
+  // instead, so the CoM stays continuous (eq. (7): r̄ + s̄)
+  const double reach_min = -kStepReachRatio * params.planner.max_step_backward;
+  const double reach_max = kStepReachRatio * params.planner.max_step_forward;
   const double clamped = std::clamp(next.s.x(), reach_min, reach_max);
   next.r.x() += next.s.x() - clamped;
   next.s.x() = clamped;

@@ -24,6 +24,11 @@
 
 namespace lipmwalk::engine {
 
+/// The leg's reach as a multiple of the planner's step limits (planner.max_step_forward /
+/// max_step_backward): room for balance steps beyond the planned ones; ApplyPlan and the capture
+/// step bound a step x to [−ratio max_step_backward, ratio max_step_forward] [-].
+inline constexpr double kStepReachRatio = 1.5;
+
 struct PhaseSlot {
   pendulum::PendulumPhase pendulum;
   PhaseFeet feet;

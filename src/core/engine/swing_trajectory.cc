@@ -34,11 +34,19 @@ double MeanTurnProgress(const TurnWindow& window) {
   return 1.0 - 0.5 * (window.begin + window.end);
 }
 
-TurnWindow CalcTurnWindow(const SwingParams& params, double rotation, double duration,
-                          double hip_speed, double yaw_per_hip_angle) {
+TurnWindow WidestTurnWindow(const SwingParams& params) {
   TurnWindow w;
   w.begin = std::clamp(params.turn_delay, 0.0, 0.9);
-  const double last = std::max(w.begin + 0.05, 1.0 - params.move_delay);
+  w.end = std::max(w.begin + 0.05, 1.0 - params.move_delay);
+  return w;
+}
+
+TurnWindow CalcTurnWindow(const SwingParams& params, double rotation, double duration,
+                          double hip_speed, double yaw_per_hip_angle) {
+  const TurnWindow widest = WidestTurnWindow(params);
+  TurnWindow w;
+  w.begin = widest.begin;
+  const double last = widest.end;
   double span = params.turn_end - w.begin;
   const double speed = params.turn_speed_share * hip_speed;
   if (duration > 0.0 && speed > 0.0 && yaw_per_hip_angle > 0.0) {

@@ -29,6 +29,10 @@ struct TurnWindow {
 /// Blend of the foot's rotation: b((u − begin) / (end − begin)), 0 before the window, 1 after it.
 double TurnProfile(double u, const TurnWindow& window);
 
+/// The widest window a swing may turn over: from swing.turn_delay (at most 0.9) to
+/// 1 − swing.move_delay (where the horizontal motion ends), at least 0.05 wide.
+TurnWindow WidestTurnWindow(const SwingParams& params);
+
 /// The turn window of a swing phase: from swing.turn_delay to swing.turn_end, stretched where
 /// the HipYawPitch would be too fast: the raised cosine's peak speed (π/2) Δq / (w T) over the
 /// window w T must stay within swing.turn_speed_share of the motor's no-load speed, with Δq =

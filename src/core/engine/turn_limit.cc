@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/engine/swing_trajectory.h"
+
 namespace lipmwalk::engine {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 double HipTurnRate(const SwingParams& swing, double hip_speed, double yaw_per_hip_angle) noexcept {
-  // the turn window's widest span, as CalcTurnWindow clamps it (swing_trajectory.cc)
-  const double begin = std::clamp(swing.turn_delay, 0.0, 0.9);
-  const double last = std::max(begin + 0.05, 1.0 - swing.move_delay);
-  const double w_max = last - begin;
+  const TurnWindow widest = WidestTurnWindow(swing);
+  const double w_max = widest.end - widest.begin;
   const double rate = w_max * swing.turn_speed_share * hip_speed * yaw_per_hip_angle / kPi;
   return std::isfinite(rate) && rate > 0.0 && hip_speed > 0.0 && yaw_per_hip_angle > 0.0 ? rate
                                                                                          : 0.0;

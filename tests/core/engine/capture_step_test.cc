@@ -23,27 +23,6 @@ using pendulum::PhaseType;
 // Identities of closed-form expressions of O(0.1 m) values: rounding near 1e-16 m.
 constexpr double kExact = 1e-12;
 
-GTEST_TEST(CaptureStepTest, TheCapturePointIsWhereAPivotBringsTheLipmToRest) {
-  // x'' = k^2 x about a pivot at 0: the state with x + ẋ/k = 0 converges, x(t) = x0 e^{-kt};
-  // any other state's capture point diverges as ξ0 e^{kt}
-  const double k = std::sqrt(9.81 / 0.26);
-  const double x0 = -0.05;
-  EXPECT_NEAR(CapturePoint(x0, -k * x0, k), 0.0, kExact);
-  for (double t : {0.05, 0.2, 0.6}) {
-    const Eigen::Vector2d s = LipmState(x0, -k * x0, k, t);
-    EXPECT_NEAR(s.x(), x0 * std::exp(-k * t), kExact) << t;
-    EXPECT_NEAR(s.y(), -k * x0 * std::exp(-k * t), kExact) << t;
-    const double xd0 = -0.3;  // pushed backward
-    const Eigen::Vector2d p = LipmState(0.0, xd0, k, t);
-    EXPECT_NEAR(CapturePoint(p.x(), p.y(), k), (xd0 / k) * std::exp(k * t), kExact) << t;
-  }
-  // a pivot moved to the capture point of (0, ẋ) brings the CoM to rest over it
-  const double xd0 = -0.3, xi = CapturePoint(0.0, xd0, k);
-  const Eigen::Vector2d rel = LipmState(0.0 - xi, xd0, k, 3.0);
-  EXPECT_NEAR(rel.x(), 0.0, 1e-8);
-  EXPECT_NEAR(rel.y(), 0.0, 1e-7);
-}
-
 GTEST_TEST(CaptureStepTest, WantedOnlyWhenDeviationAndCapturePointBothPassTheThreshold) {
   CaptureParams p;
   p.step = true;

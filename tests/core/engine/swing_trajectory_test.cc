@@ -120,6 +120,16 @@ GTEST_TEST(SwingTrajectoryTest, TurnWindowStretchesWhereTheHipYawPitchIsTooSlow)
   // never beyond the end of the horizontal motion
   const TurnWindow huge = CalcTurnWindow(p, 2.0, T, hip_speed, gain);
   EXPECT_DOUBLE_EQ(huge.end, 1.0 - p.move_delay);
+  // which is the widest window (the turn limit's bound, turn_limit.h)
+  const TurnWindow widest = WidestTurnWindow(p);
+  EXPECT_DOUBLE_EQ(widest.begin, huge.begin);
+  EXPECT_DOUBLE_EQ(widest.end, huge.end);
+  // a turn delay past 0.9 is clamped, and the window keeps 0.05
+  p.turn_delay = 0.99;
+  EXPECT_DOUBLE_EQ(WidestTurnWindow(p).begin, 0.9);
+  EXPECT_DOUBLE_EQ(WidestTurnWindow(p).end, 0.95);
+  p.move_delay = 0.0;
+  EXPECT_DOUBLE_EQ(WidestTurnWindow(p).end, 1.0);
 }
 
 }  // namespace
