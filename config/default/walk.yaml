@@ -36,6 +36,7 @@ swing:
   turn_delay: 0.05              # [-] beyond the paper: the swing foot starts to turn at this share of the phase (off the ground)
   turn_end: 0.55                # [-] ... and has turned by this share (before touch-down), unless the HipYawPitch is too slow:
   turn_speed_share: 0.9         # [-]   then the window stretches so that its peak speed is this share of the motor's no-load speed
+  turn_ramp_share: 0.5          # [-] beyond the paper: the shortest share of the turn window a speed ramp of the turn may take where the raised cosine does not fit (a trapezoid, lower peak speed; swing_trajectory.h TurnBlend); 0.5 = raised cosine always (off; doc/balance.md "The trapezoidal turn (turn13)")
 
 body_motion:
   torso_roll_per_com_offset: 6.0  # [rad/m] torso roll per metre of lateral CoM offset from the feet's middle

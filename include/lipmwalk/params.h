@@ -71,6 +71,13 @@ struct SwingParams {
   double turn_delay = 0.05;
   double turn_end = 0.55;
   double turn_speed_share = 0.9;
+  /// Beyond the paper (issue 12, turning): the shortest share of the turn window each of the
+  /// turn's two speed ramps may take (swing_trajectory.h TurnBlend, CalcTurnWindow): where the
+  /// raised cosine (0.5, peak speed π/2 of the mean) does not fit the widest window at
+  /// turn_speed_share, the ramps shorten to a trapezoid with sine ramps (peak 1 / (1 − 0.727 r)
+  /// of the mean), whose lower peak lets the HipYawPitch turn the foot further within a phase;
+  /// the turn limit scales with it (turn_limit.h). 0.5: the raised cosine always (off) [-].
+  double turn_ramp_share = 0.5;
 };
 
 /// Torso and arm motion tied to the gait.
@@ -432,6 +439,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("swing.turn_delay", sw.turn_delay, ParamRange{0.0, 0.5}, "-");
   visit("swing.turn_end", sw.turn_end, ParamRange{0.1, 1.0}, "-");
   visit("swing.turn_speed_share", sw.turn_speed_share, ParamRange{0.1, 1.0}, "-");
+  visit("swing.turn_ramp_share", sw.turn_ramp_share, ParamRange{0.05, 0.5}, "-");
 
   auto& bm = p.body_motion;
   visit("body_motion.torso_roll_per_com_offset", bm.torso_roll_per_com_offset,

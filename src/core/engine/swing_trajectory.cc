@@ -23,14 +23,39 @@ double MoveProfile(double u, double move_delay) {
   return span > 1e-6 ? Blend((u - move_delay) / span) : (u < 0.5 ? 0.0 : 1.0);
 }
 
+double TurnPeakToMean(double ramp) {
+  if (!(ramp < 0.5)) return 0.5 * kPi;  // the raised cosine (and NaN)
+  const double r = std::max(ramp, kMinTurnRamp);
+  return 1.0 / (1.0 - 2.0 * r * (1.0 - 2.0 / kPi));
+}
+
+double TurnRampForPeakToMean(double peak_to_mean) {
+  if (!(peak_to_mean < 0.5 * kPi)) return 0.5;
+  const double r = (1.0 - 1.0 / std::max(peak_to_mean, 1.0)) / (2.0 * (1.0 - 2.0 / kPi));
+  return std::clamp(r, kMinTurnRamp, 0.5);
+}
+
+double TurnBlend(double s, double ramp) {
+  if (!(ramp < 0.5)) return Blend(s);
+  s = std::clamp(s, 0.0, 1.0);
+  const double r = std::max(ramp, kMinTurnRamp);
+  const double v = TurnPeakToMean(r);
+  const double ramp_travel = v * 2.0 * r / kPi;  // P(r)
+  auto rising = [&](double x) {                  // P on [0, 1/2]
+    return x <= r ? ramp_travel * (1.0 - std::cos(0.5 * kPi * x / r)) : ramp_travel + v * (x - r);
+  };
+  return s <= 0.5 ? rising(s) : 1.0 - rising(1.0 - s);
+}
+
 double TurnProfile(double u, const TurnWindow& window) {
   const double span = window.end - window.begin;
-  return span > 1e-6 ? Blend((u - window.begin) / span) : (u < window.begin ? 0.0 : 1.0);
+  return span > 1e-6 ? TurnBlend((u - window.begin) / span, window.ramp)
+                     : (u < window.begin ? 0.0 : 1.0);
 }
 
 double MeanTurnProgress(const TurnWindow& window) {
-  // the raised cosine is point-symmetric about the window's middle: its mean over the window is
-  // 1/2, and it is 1 after the window
+  // the blend is point-symmetric about the window's middle (any ramp): its mean over the window
+  // is 1/2, and it is 1 after the window
   return 1.0 - 0.5 * (window.begin + window.end);
 }
 
@@ -38,22 +63,32 @@ TurnWindow WidestTurnWindow(const SwingParams& params) {
   TurnWindow w;
   w.begin = std::clamp(params.turn_delay, 0.0, 0.9);
   w.end = std::max(w.begin + 0.05, 1.0 - params.move_delay);
+  w.ramp = params.turn_ramp_share;
   return w;
 }
 
 TurnWindow CalcTurnWindow(const SwingParams& params, double rotation, double duration,
                           double hip_speed, double yaw_per_hip_angle) {
   const TurnWindow widest = WidestTurnWindow(params);
-  TurnWindow w;
+  TurnWindow w;  // the raised cosine (ramp 0.5)
   w.begin = widest.begin;
   const double last = widest.end;
   double span = params.turn_end - w.begin;
   const double speed = params.turn_speed_share * hip_speed;
+  // the window's span times its peak-to-mean ratio that keeps the peak speed within `speed`
+  double needed = 0.0;
   if (duration > 0.0 && speed > 0.0 && yaw_per_hip_angle > 0.0) {
     const double travel = std::abs(rotation) / yaw_per_hip_angle;  // HipYawPitch [rad]
-    span = std::max(span, 0.5 * kPi * travel / (speed * duration));
+    needed = travel / (speed * duration);
+    span = std::max(span, TurnPeakToMean(w.ramp) * needed);
   }
   w.end = std::clamp(w.begin + span, w.begin + 0.05, last);
+  // beyond the widest window's raised cosine: the longest ramps whose peak fits, no shorter than
+  // swing.turn_ramp_share (then the rate limiter slows the joint)
+  const double width = w.end - w.begin;
+  if (widest.ramp < 0.5 && needed > 0.0 && TurnPeakToMean(w.ramp) * needed > width) {
+    w.ramp = std::max(widest.ramp, TurnRampForPeakToMean(width / needed));
+  }
   return w;
 }
 

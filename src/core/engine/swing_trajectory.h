@@ -20,24 +20,58 @@ double LiftProfile(double u);
 /// Blend of the horizontal motion with the move delay d: b((u − d) / (1 − 2d)).
 double MoveProfile(double u, double move_delay);
 
-/// The share [begin, end] of a swing phase over which the swing foot turns (0 <= begin < end <= 1).
+/// The share [begin, end] of a swing phase over which the swing foot turns (0 <= begin < end <=
+/// 1), and the share of it each of the turn's two speed ramps takes (TurnBlend; 0.5: the raised
+/// cosine).
 struct TurnWindow {
   double begin = 0.0;
   double end = 1.0;
+  double ramp = 0.5;
 };
 
-/// Blend of the foot's rotation: b((u − begin) / (end − begin)), 0 before the window, 1 after it.
+/// The smallest ramp share TurnBlend accepts (shorter ramps are clamped to it) [-].
+inline constexpr double kMinTurnRamp = 0.05;
+
+/// Beyond the paper (issue 12, turning; doc/balance.md "The trapezoidal turn"): the foot's
+/// rotation over its turn window, s ∈ [0, 1] the window's progress, clamped outside. Its speed
+/// rises from 0 to a constant V along a quarter sine over the first `ramp` share of the window,
+/// stays at V, and falls back to 0 over the last `ramp` share (a trapezoid with sine ramps):
+///   P(s) = V (2r/π) (1 − cos(π s / 2r))   for s <= r,
+///   P(s) = V (2r/π + s − r)               for r <= s <= 1 − r,
+///   P(s) = 1 − P(1 − s)                    for s >= 1 − r,
+/// V = TurnPeakToMean(r). P(0) = 0, P(1) = 1, P'(0) = P'(1) = 0, P and P' continuous (P'' too at
+/// s = r and 1 − r), point-symmetric about (1/2, 1/2) (its mean over the window is 1/2). At r =
+/// 0.5 it is the raised cosine Blend(s) (returned as such). r in [kMinTurnRamp, 0.5].
+double TurnBlend(double s, double ramp);
+
+/// The peak-to-mean speed ratio of TurnBlend: 1 / (1 − 2r (1 − 2/π)) (π/2 at r = 0.5, the raised
+/// cosine; 1.17 at r = 0.2) [-]. The one formula the turn window and the turn limit size the
+/// HipYawPitch's peak speed with. r clamped to [kMinTurnRamp, 0.5].
+double TurnPeakToMean(double ramp);
+
+/// The inverse of TurnPeakToMean: the ramp share whose peak-to-mean ratio is k, clamped to
+/// [kMinTurnRamp, 0.5] (0.5 for k >= π/2, kMinTurnRamp near k = 1) [-].
+double TurnRampForPeakToMean(double peak_to_mean);
+
+/// Blend of the foot's rotation: TurnBlend((u − begin) / (end − begin), ramp), 0 before the
+/// window, 1 after it.
 double TurnProfile(double u, const TurnWindow& window);
 
 /// The widest window a swing may turn over: from swing.turn_delay (at most 0.9) to
-/// 1 − swing.move_delay (where the horizontal motion ends), at least 0.05 wide.
+/// 1 − swing.move_delay (where the horizontal motion ends), at least 0.05 wide, with the shortest
+/// ramps, swing.turn_ramp_share: the fastest turn a phase may make.
 TurnWindow WidestTurnWindow(const SwingParams& params);
 
-/// The turn window of a swing phase: from swing.turn_delay to swing.turn_end, stretched where
-/// the HipYawPitch would be too fast: the raised cosine's peak speed (π/2) Δq / (w T) over the
-/// window w T must stay within swing.turn_speed_share of the motor's no-load speed, with Δq =
-/// Δψ / yaw_per_hip_angle the HipYawPitch travel for the feet's relative rotation Δψ. The window
-/// never reaches beyond 1 − swing.move_delay (where the horizontal motion ends).
+/// The turn window of a swing phase: a raised cosine from swing.turn_delay to swing.turn_end,
+/// stretched where the HipYawPitch would be too fast: the profile's peak speed
+/// TurnPeakToMean(ramp) Δq / (w T) over the window w T must stay within swing.turn_speed_share of
+/// the motor's no-load speed, with Δq = Δψ / yaw_per_hip_angle the HipYawPitch travel for the
+/// feet's relative rotation Δψ. The window never reaches beyond 1 − swing.move_delay (where the
+/// horizontal motion ends); where the raised cosine does not fit even there, the ramps shorten
+/// (TurnBlend, a lower peak for the same mean) to the longest that fits, no shorter than
+/// swing.turn_ramp_share (0.5: never, the old raised cosine). So every turn the raised cosine
+/// could make keeps its profile and only the faster ones get the trapezoid (a short window with
+/// short ramps made the support foot slip: doc/balance.md "The trapezoidal turn").
 /// @param rotation          |Δψ|, the swing foot's rotation relative to the support foot [rad]
 /// @param duration          the phase's duration T [s], > 0
 /// @param hip_speed         the HipYawPitch motor's no-load speed [rad/s]
@@ -46,7 +80,8 @@ TurnWindow WidestTurnWindow(const SwingParams& params);
 TurnWindow CalcTurnWindow(const SwingParams& params, double rotation, double duration,
                           double hip_speed, double yaw_per_hip_angle);
 
-/// The mean of TurnProfile over the phase: 1 − (begin + end) / 2 [-].
+/// The mean of TurnProfile over the phase: 1 − (begin + end) / 2 (any ramp: TurnBlend is
+/// point-symmetric) [-].
 double MeanTurnProgress(const TurnWindow& window);
 
 /// A sole pose relative to the ground frame of a phase.

@@ -6,14 +6,12 @@
 #include "core/engine/swing_trajectory.h"
 
 namespace lipmwalk::engine {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
-
 double HipTurnRate(const SwingParams& swing, double hip_speed, double yaw_per_hip_angle) noexcept {
   const TurnWindow widest = WidestTurnWindow(swing);
   const double w_max = widest.end - widest.begin;
-  const double rate = w_max * swing.turn_speed_share * hip_speed * yaw_per_hip_angle / kPi;
+  // θ_max / (2 T) with θ_max = w_max T share hip_speed yaw_per_hip_angle / (peak / mean)
+  const double rate = w_max * swing.turn_speed_share * hip_speed * yaw_per_hip_angle /
+                      (2.0 * TurnPeakToMean(widest.ramp));
   return std::isfinite(rate) && rate > 0.0 && hip_speed > 0.0 && yaw_per_hip_angle > 0.0 ? rate
                                                                                          : 0.0;
 }

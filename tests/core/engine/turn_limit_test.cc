@@ -53,5 +53,30 @@ GTEST_TEST(TurnLimitTest, ClipTurnRateClipsBothWaysAndIsOffAtShareZero) {
   EXPECT_DOUBLE_EQ(ClipTurnRate(3.0, 0.85, 0.0), 3.0);  // no rate known: unchanged
 }
 
+// The same with the trapezoidal turn (swing.turn_ramp_share < 0.5): the rate scales with the
+// profile's lower peak-to-mean ratio (one formula, TurnPeakToMean), and at it the shortest ramps
+// just fit the widest window at the motor share.
+GTEST_TEST(TurnLimitTest, TheTrapezoidalTurnRaisesTheRateByItsLowerPeak) {
+  SwingParams s;
+  const double hip = 4.5, ypa = 2.0 * std::cos(kPi / 4.0);
+  const double cosine = HipTurnRate(s, hip, ypa);
+  for (double r : {0.1, 0.2, 0.3}) {
+    s.turn_ramp_share = r;
+    const double rate = HipTurnRate(s, hip, ypa);
+    EXPECT_NEAR(rate / cosine, 0.5 * kPi / TurnPeakToMean(r), 1e-12) << r;
+    EXPECT_NEAR(rate, 0.95 * 0.9 * 4.5 * std::sqrt(2.0) / (2.0 * TurnPeakToMean(r)), 1e-12) << r;
+    for (double T : {0.15, 0.25}) {
+      const double rotation = 2.0 * T * rate;
+      const TurnWindow w = CalcTurnWindow(s, rotation, T, hip, ypa);
+      EXPECT_NEAR(w.end, 1.0, 1e-9) << r << " " << T;
+      EXPECT_NEAR(w.ramp, r, 1e-9) << r << " " << T;
+      const double peak = TurnPeakToMean(w.ramp) * (rotation / ypa) / ((w.end - w.begin) * T);
+      EXPECT_NEAR(peak, s.turn_speed_share * hip, 1e-9) << r << " " << T;
+    }
+  }
+  s.turn_ramp_share = 0.2;  // 133 deg/s on the V6 (turn_limit.h)
+  EXPECT_NEAR(HipTurnRate(s, hip, ypa) * 180.0 / kPi, 133.2, 0.05);
+}
+
 }  // namespace
 }  // namespace lipmwalk::engine
