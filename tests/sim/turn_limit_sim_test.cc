@@ -94,9 +94,9 @@ GTEST_TEST(TurnLimitSimTest, AskingForMoreTurnNeverTurnsSlower) {
 // raised cosine (ramp 0.5, main's profile) 91.3 deg/s with the HipYawPitch target at its speed
 // limit in 50 % of the cycles, ramps of 0.1 89.0 deg/s and 37 %. The lower peak-to-mean speed
 // keeps the target within the motor's speed for longer (robust: 48 -> 33-36 % over seeds 1-3 at
-// the exact 120 deg/s, doc/balance.md "The trapezoidal turn"); the measured rate is not robustly
-// faster (this request: 85.8 -> 95.4, 82.8 -> 92.0, 83.9 -> 86.8 deg/s over seeds 1-3, here
-// 91.3 -> 89.0: the real joint's travel is the same, 2.54 rad/s of |dq/dt| on average), so the
+// the exact 120 deg/s, doc/balance.md "The trapezoidal turn (turn13)"); the measured rate is not
+// robustly faster (this request: 85.8 -> 95.4, 82.8 -> 92.0, 83.9 -> 86.8 deg/s over seeds 1-3,
+// here 91.3 -> 89.0: the real joint's travel is the same, 2.54 rad/s of |dq/dt| on average), so the
 // test asks only that it is not slower beyond the protocol's 5 % tolerance. On main 381f0b3 the
 // key does not exist: the scenario does not load, the test fails.
 GTEST_TEST(TurnLimitSimTest, TheTrapezoidalTurnKeepsTheHipYawPitchWithinItsSpeedAndTurnsFaster) {

@@ -32,10 +32,11 @@ struct TurnWindow {
 /// The smallest ramp share TurnBlend accepts (shorter ramps are clamped to it) [-].
 inline constexpr double kMinTurnRamp = 0.05;
 
-/// Beyond the paper (issue 12, turning; doc/balance.md "The trapezoidal turn"): the foot's
-/// rotation over its turn window, s ∈ [0, 1] the window's progress, clamped outside. Its speed
-/// rises from 0 to a constant V along a quarter sine over the first `ramp` share of the window,
-/// stays at V, and falls back to 0 over the last `ramp` share (a trapezoid with sine ramps):
+/// Beyond the paper (issue 12, turning; doc/balance.md "The trapezoidal turn (turn13)"): the
+/// foot's rotation over its turn window, s ∈ [0, 1] the window's progress, clamped outside. Its
+/// speed rises from 0 to a constant V along a quarter sine over the first `ramp` share of the
+/// window, stays at V, and falls back to 0 over the last `ramp` share (a trapezoid with sine
+/// ramps):
 ///   P(s) = V (2r/π) (1 − cos(π s / 2r))   for s <= r,
 ///   P(s) = V (2r/π + s − r)               for r <= s <= 1 − r,
 ///   P(s) = 1 − P(1 − s)                    for s >= 1 − r,
@@ -70,8 +71,9 @@ TurnWindow WidestTurnWindow(const SwingParams& params);
 /// horizontal motion ends); where the raised cosine does not fit even there, the ramps shorten
 /// (TurnBlend, a lower peak for the same mean) to the longest that fits, no shorter than
 /// swing.turn_ramp_share (0.5: never, the old raised cosine). So every turn the raised cosine
-/// could make keeps its profile and only the faster ones get the trapezoid (a short window with
-/// short ramps made the support foot slip: doc/balance.md "The trapezoidal turn").
+/// could make keeps its profile and only the faster ones get the trapezoid (the trapezoid in
+/// every window turned slower, *likely* the support foot slipping: doc/balance.md "The
+/// trapezoidal turn (turn13)").
 /// @param rotation          |Δψ|, the swing foot's rotation relative to the support foot [rad]
 /// @param duration          the phase's duration T [s], > 0
 /// @param hip_speed         the HipYawPitch motor's no-load speed [rad/s]
