@@ -45,6 +45,7 @@ body_motion:
   upper_body_speed: 3.0           # [rad/s] requested head and arm angles are approached at most this fast
   torso_roll_fade_spread: 0.0     # [m] beyond the paper (issue 12, sideways maximum): the torso roll fades to 0 as the soles' lateral distance grows by this beyond the stance's 2 foot_y (doc/balance.md "What limits the maxima"; 0 = off)
   torso_roll_fade_start: 0.0      # [m] the fade begins this far beyond the stance's width (the roll whole up to it)
+  max_torso_roll_rate: 0.0        # [rad/s] beyond the paper (issue 12): the commanded torso roll moves at most this fast (doc/balance.md "The torso roll's speed"; 0 = off; measured best 1.0 with the fade)
 
 planner:                         # walk request -> steps
   max_speed_forward: 0.30        # [m/s]

@@ -95,12 +95,25 @@ struct BodyMotionParams {
   /// the torso roll fades linearly to 0 as the soles' lateral distance grows from
   /// 2 stance.foot_y + torso_roll_fade_start to that + this. At wide sideways steps the soles'
   /// middle jumps with the swing foot and the roll swings between its clips every phase, rocking
-  /// the robot over [m]. 0 = off (the roll at every width; the default: at 0.04 m from 0.05 m the
-  /// nominal robot holds 0.16 m/s sideways, but a (−0.155, −0.085) m/s request falls).
+  /// the robot over [m]. 0 = off (the roll at every width; the default: with it on, the open-loop
+  /// walk at the (−0.155, −0.085) m/s limit request falls, as it does on main with the roll's clip
+  /// ±12 % or its gain −17 %: that walk has no margin in the roll; doc/balance.md "The torso roll's
+  /// speed").
   double torso_roll_fade_spread = 0.0;
   /// Where that fade begins: the soles' lateral distance beyond 2 stance.foot_y up to which the
   /// roll stays whole [m], >= 0.
   double torso_roll_fade_start = 0.0;
+  /// Beyond the paper (issue 12; doc/balance.md "The torso roll's speed"): the commanded torso
+  /// roll moves at most this fast [rad/s] (0 = off, the paper's roll). The roll tied to the CoM
+  /// offset sits on its ±max_torso_roll clips for most of a phase and crosses between them within
+  /// about 0.1 s of every support change (about 2 rad/s); the torso's roll acceleration then rocks
+  /// the whole robot about its soles' edges (true torso roll ±0.15 rad for ±0.08 commanded, open
+  /// loop at a (−0.155, −0.085) m/s request), the rocking drifts out of step with the plan and a
+  /// weight transfer is missed. Measured best 1.0 rad/s (with the fade: the forward walk up to
+  /// 0.30 m/s and the walk on the spot move the roll at most about that fast; 0.5 rad/s lags the
+  /// forward walk's roll, its maximum 0.357 -> 0.177 m/s). Off by default: at 1.0 rad/s two of
+  /// walk_scenarios_test's open-loop requests at the limits fail (doc/balance.md).
+  double max_torso_roll_rate = 0.0;
 };
 
 /// Walk request -> steps.
@@ -442,6 +455,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("body_motion.upper_body_speed", bm.upper_body_speed, ParamRange{0.1, 10.0}, "rad/s");
   visit("body_motion.torso_roll_fade_spread", bm.torso_roll_fade_spread, ParamRange{0.0, 0.3}, "m");
   visit("body_motion.torso_roll_fade_start", bm.torso_roll_fade_start, ParamRange{0.0, 0.3}, "m");
+  visit("body_motion.max_torso_roll_rate", bm.max_torso_roll_rate, ParamRange{0.0, 20.0}, "rad/s");
 
   auto& pl = p.planner;
   visit("planner.max_speed_forward", pl.max_speed_forward, ParamRange{0.0, 0.6}, "m/s");

@@ -91,10 +91,13 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
   EXPECT_GT(LoadParams({DefaultFile(), a + "push_damping.yaml"}).reaction.damping_pitch_gain, 0.0);
   EXPECT_GT(LoadParams({DefaultFile()}).reaction.turn_rate_share, 0.0);
   EXPECT_EQ(LoadParams({DefaultFile(), a + "turn_limit_off.yaml"}).reaction.turn_rate_share, 0.0);
+  EXPECT_EQ(LoadParams({DefaultFile()}).body_motion.max_torso_roll_rate, 0.0);  // off
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "torso_roll_rate.yaml"}).body_motion.max_torso_roll_rate,
+            1.0);
   for (const char* name :
        {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
         "push_gate_off", "push_gate_x_off", "push_damping", "no_lateral_rhythm",
-        "step_ratio_commanded", "turn_limit_off"}) {
+        "step_ratio_commanded", "turn_limit_off", "torso_roll_rate"}) {
     EXPECT_NO_THROW(LoadParams({DefaultFile(), ConfigDir() + "/ablations/" + name + ".yaml"}))
         << name;
   }

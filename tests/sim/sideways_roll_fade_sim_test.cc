@@ -10,8 +10,21 @@
 // falls 3.1 s into the walk (seed 1), its torso rolling -0.29..+0.12 rad and a joint target
 // rate-limited in 41 % of the cycles from 1.7 to 3.9 s; with the fade from 5 cm beyond the stance
 // width over 4 cm it holds, 0.151 m/s (seeds 1 and 2).
+//
+// The torso roll's speed limit (body_motion.max_torso_roll_rate, posture.h LimitTorsoRollRate;
+// doc/balance.md "The torso roll's speed") with the fade, as config/ablations/torso_roll_rate.yaml
+// sets them (both off by default): walking backward and sideways at the planner's limit (the
+// (−0.155, ±0.085) m/s requests of walk_scenarios_test's RequestsAtTheLimitsDoNotFall) with the
+// model alone, the robot holds, its true torso roll stays within 0.125 rad from 4 s on and it
+// walks more than 0.075 m/s sideways. Measured (4 ms, open loop, seed 1, over 4-12 s): on main
+// 381f0b3 (neither; the keys do not exist there, so this test fails) the true roll swings to
+// 0.146 / 0.143 rad, the sideways speed is 0.056 / 0.054 m/s and the feet's weight transfer lags
+// the planned support change by 48-60 ms; with the limit (1.0 rad/s) and the fade: 0.100 / 0.101
+// rad, 0.097 / 0.096 m/s, 0-12 ms. The fade on without the limit falls at 8.5 / 5.8 s.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +73,50 @@ GTEST_TEST(SidewaysRollFadeSimTest, NominalRobotHoldsTheSidewaysSpeedItFellAt) {
     EXPECT_FALSE(fell) << seed;
     // above the 0.118 m/s the nominal robot's sideways ramp reached without the fade
     EXPECT_GT(v, 0.13) << seed;
+  }
+}
+
+// The open-loop walk at (vx, vy) m/s with the roll's speed limit and fade: whether it fell, the
+// largest true |torso roll| from 4 s to the end [rad] and the mean true y speed over that window
+// [m/s].
+struct DiagonalResult {
+  bool fell = true;
+  double max_roll = 0.0;
+  double speed_y = 0.0;
+};
+DiagonalResult WalkDiagonal(double vx, double vy, const TempDir& dir) {
+  const fs::path file = dir.path / "d.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 12\nseed: 1\nnoise: default\n"
+                         "closed_loop: false\nparams: {body_motion: {max_torso_roll_rate: 1.0, "
+                         "torso_roll_fade_spread: 0.04, torso_roll_fade_start: 0.05}}\n"
+                         "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: "
+                      << vx << ", vy: " << vy << ", vtheta: 0}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  DiagonalResult r;
+  r.fell = RunScenario(LoadScenario(file.string()), o).fell;
+  const Log log(dir.path / "out" / "log.csv");
+  const std::vector<double> t = log.Column("time"), y = log.Column("gt_y"),
+                            roll = log.Column("gt_roll");
+  std::size_t begin = 0;
+  while (begin < t.size() && t[begin] < 4.0) ++begin;
+  if (begin + 1 >= t.size()) return r;
+  for (std::size_t i = begin; i < t.size(); ++i)
+    r.max_roll = std::max(r.max_roll, std::abs(roll[i]));
+  r.speed_y = (y.back() - y[begin]) / (t.back() - t[begin]);
+  return r;
+}
+
+GTEST_TEST(SidewaysRollFadeSimTest, RollSpeedLimitKeepsTheBackwardDiagonalFromRocking) {
+  for (const double vy : {-0.085, 0.085}) {
+    const TempDir dir("diagonal_" + std::to_string(vy > 0 ? 1 : 2));
+    const DiagonalResult r = WalkDiagonal(-0.155, vy, dir);
+    std::printf("(-0.155, %.3f) m/s open loop: %s, true torso roll up to %.3f rad, y %.3f m/s\n",
+                vy, r.fell ? "fell" : "held", r.max_roll, r.speed_y);
+    EXPECT_FALSE(r.fell) << vy;
+    EXPECT_LT(r.max_roll, 0.125) << vy;
+    EXPECT_GT(std::abs(r.speed_y), 0.075) << vy;
   }
 }
 

@@ -31,6 +31,12 @@ double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target
   return roll * std::clamp(1.0 - spread / params.torso_roll_fade_spread, 0.0, 1.0);
 }
 
+double LimitTorsoRollRate(double roll, double last_roll, double max_rate, double dt) {
+  if (!(max_rate > 0.0)) return roll;
+  const double step = max_rate * dt;
+  return std::clamp(roll, last_roll - step, last_roll + step);
+}
+
 void SetArmsAndHead(const StanceParams& stance, double arm_swing, JointArray* q) {
   JointArray& j = *q;
   j[Index(Joint::kHeadYaw)] = 0.0;

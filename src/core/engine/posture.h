@@ -54,6 +54,11 @@ Eigen::Matrix3d TorsoRotation(double roll, double pitch, double yaw);
 double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target,
                      double stance_width);
 
+/// The torso roll `roll` [rad] moved at most max_rate·dt from last cycle's commanded `last_roll`
+/// [rad] (max_rate [rad/s], dt [s]); max_rate <= 0 (off) returns `roll`. Beyond the paper
+/// (BodyMotionParams::max_torso_roll_rate).
+double LimitTorsoRollRate(double roll, double last_roll, double max_rate, double dt);
+
 /// The arm and head joints of the stance with the given arm swing (left arm forward for > 0).
 void SetArmsAndHead(const StanceParams& stance, double arm_swing, JointArray* q);
 

@@ -998,7 +998,8 @@ struct WalkingEngine::Impl {
 
   // What every posture gets: the slow loop's CoM offset absorbed and its heat relief (a hot knee
   // gets a higher stance; slow_loop.h; both zero when off), the torso's yaw (the feet's mean),
-  // pitch and roll (section 4: tied to the lateral CoM offset), the arm swing, the head and the
+  // pitch and roll (section 4: tied to the lateral CoM offset; its speed limited from last
+  // cycle's commanded_roll, body_motion.max_torso_roll_rate), the arm swing, the head and the
   // arms (UpdateUpperBody). Writes heat_relief, upper_q, upper_follows_own, *target.
   void CommandBody(const LolaJointArray& joint_temperature, engine::PostureTarget* target) {
     const ObserverParams& ob = params.observer;
@@ -1011,8 +1012,9 @@ struct WalkingEngine::Impl {
     target->p_FC.z() += heat_relief.raise_m;
     target->torso_yaw = 0.5 * (target->left.yaw + target->right.yaw);
     target->torso_pitch = params.stance.torso_pitch;
-    target->torso_roll =
-        engine::CalcTorsoRoll(params.body_motion, *target, 2.0 * params.stance.foot_y);
+    target->torso_roll = engine::LimitTorsoRollRate(
+        engine::CalcTorsoRoll(params.body_motion, *target, 2.0 * params.stance.foot_y),
+        commanded_roll, params.body_motion.max_torso_roll_rate, params.cycle_time);
     target->arm_swing =
         params.body_motion.arm_swing_per_step * 0.5 * (target->right.x - target->left.x);
     UpdateUpperBody(target->arm_swing);

@@ -113,6 +113,26 @@ GTEST_TEST(PostureTest, TorsoRollFadesWithTheSolesSpread) {
   EXPECT_EQ(roll_at(0.15), 0.0);                   // beyond
 }
 
+// The roll's speed limit (body_motion.max_torso_roll_rate): off (<= 0) the roll as it is; on, at
+// most max_rate·dt from the last cycle's roll, either way, and the roll itself once within reach.
+GTEST_TEST(PostureTest, TorsoRollRateLimit) {
+  EXPECT_EQ(LimitTorsoRollRate(0.08, -0.08, 0.0, 0.012), 0.08);  // off
+  EXPECT_EQ(LimitTorsoRollRate(0.08, -0.08, -1.0, 0.012), 0.08);
+  // 0.5 rad/s over a 12 ms cycle: 6 mrad per cycle
+  EXPECT_NEAR(LimitTorsoRollRate(0.08, -0.08, 0.5, 0.012), -0.074, 1e-15);
+  EXPECT_NEAR(LimitTorsoRollRate(-0.08, 0.08, 0.5, 0.012), 0.074, 1e-15);
+  EXPECT_EQ(LimitTorsoRollRate(0.013, 0.01, 0.5, 0.012), 0.013);  // within reach: itself
+  // a crossing from one clip to the other takes 0.16 rad / 0.5 rad/s = 0.32 s: 27 cycles
+  double roll = -0.08;
+  int cycles = 0;
+  while (roll < 0.08 && cycles < 100) {
+    roll = LimitTorsoRollRate(0.08, roll, 0.5, 0.012);
+    ++cycles;
+  }
+  EXPECT_EQ(cycles, 27);
+  EXPECT_EQ(roll, 0.08);
+}
+
 GTEST_TEST(PostureTest, StiffnessByGroup) {
   StiffnessParams s;
   s.legs = 0.8;
