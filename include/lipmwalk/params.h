@@ -257,6 +257,20 @@ struct ObserverParams {
   /// the steps of a robot whose CoM lags the pendulum, every step), so that the planner compensates
   /// both; false = over the commanded step (the servos' lag alone) [-].
   bool step_ratio_planned = true;
+  /// Beyond the paper (issue 12, the slow loop's sole tilt, core/observer/slow_loop.h): time
+  /// constant (in seconds of mid single support) of each leg's support-sole tilt (roll, pitch),
+  /// measured from the joint angles and the torso's tilt, which is 0 on a flat floor; the leg's
+  /// ankle targets take the estimate, so that an encoder offset on the leg's roll or pitch joints
+  /// (their sum) no longer tilts the body in that leg's support; 0 = off [s].
+  double sole_tilt_time_constant = 0.0;
+  /// Saturation of each leg's sole tilt estimate per axis [rad].
+  double max_sole_tilt = 0.07;
+  /// The sole tilt's FSR veto: an update that would roll the support foot further onto the edge
+  /// (or toe, heel) carrying more than 1 − this share of its load is not taken; 0 = no veto (the
+  /// FSRs not read) [-].
+  double sole_tilt_edge_share = 0.03;
+  /// The sole tilt's pitch: false = the roll alone (the pitch estimate stays 0) [-].
+  bool sole_tilt_pitch = false;
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -511,6 +525,11 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("observer.min_lateral_tracking", ob.min_lateral_tracking, ParamRange{0.0, 1.0}, "-");
   visit("observer.max_rhythm_change", ob.max_rhythm_change, ParamRange{0.0, 0.5}, "-");
   visit("observer.step_ratio_planned", ob.step_ratio_planned, ParamRange{0, 1}, "-");
+  visit("observer.sole_tilt_time_constant", ob.sole_tilt_time_constant, ParamRange{0.0, 100.0},
+        "s");
+  visit("observer.max_sole_tilt", ob.max_sole_tilt, ParamRange{0.0, 0.15}, "rad");
+  visit("observer.sole_tilt_edge_share", ob.sole_tilt_edge_share, ParamRange{0.0, 0.45}, "-");
+  visit("observer.sole_tilt_pitch", ob.sole_tilt_pitch, ParamRange{0, 1}, "-");
 
   auto& re = p.reaction;
   visit("reaction.step", re.step, ParamRange{0, 1}, "-");

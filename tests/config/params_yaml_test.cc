@@ -91,6 +91,11 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
   EXPECT_GT(LoadParams({DefaultFile(), a + "push_damping.yaml"}).reaction.damping_pitch_gain, 0.0);
   EXPECT_GT(LoadParams({DefaultFile()}).reaction.turn_rate_share, 0.0);
   EXPECT_EQ(LoadParams({DefaultFile(), a + "turn_limit_off.yaml"}).reaction.turn_rate_share, 0.0);
+  EXPECT_EQ(LoadParams({DefaultFile()}).observer.sole_tilt_time_constant, 0.0);
+  EXPECT_GT(LoadParams({DefaultFile(), a + "sole_tilt.yaml"}).observer.sole_tilt_time_constant,
+            0.0);
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "sole_tilt_no_veto.yaml"}).observer.sole_tilt_edge_share,
+            0.0);
   for (const char* name :
        {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
         "push_gate_off", "push_gate_x_off", "push_damping", "no_lateral_rhythm",

@@ -6,7 +6,7 @@ set(_sim_tests
   timestep_test stand_controller_test video_test walk_scenarios_test sim_record_test
   excite_controller_test csv_format_test engine_stability_test push_reaction_sim_test
   odometry_sim_test slow_loop_sim_test turn_limit_sim_test capture_step_sim_test
-  sideways_roll_fade_sim_test)
+  sideways_roll_fade_sim_test sole_tilt_sim_test)
 foreach(_t IN LISTS _sim_tests)
   lipmwalk_add_test(NAME ${_t} SOURCES ${_t}.cc LIBS lipmwalk_sim LABELS sim)
 endforeach()

@@ -51,6 +51,7 @@ CheckedSensors CheckSensorFrame(const body::BodyModel& model, const SensorFrame&
   for (double f : frame.fsr) {
     if (!std::isfinite(f) || f < -1.0 || f > 30.0) out.faults |= kFaultFsr;
   }
+  if (!(out.faults & kFaultFsr)) out.fsr = frame.fsr;
   return out;
 }
 
@@ -99,7 +100,9 @@ MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double
     const Eigen::Vector3d x_S = R_GT * X_TS.linear().col(0);
     heading[i] = std::atan2(x_S.y(), x_S.x());
     const Eigen::Vector3d p_GSC = R_GT * m.p_TC - p_GS[i];  // sole to CoM, in G
-    m.p_SC[i] = Eigen::AngleAxisd(-heading[i], Eigen::Vector3d::UnitZ()) * p_GSC;
+    const Eigen::AngleAxisd R_HG(-heading[i], Eigen::Vector3d::UnitZ());
+    m.p_SC[i] = R_HG * p_GSC;
+    m.z_S[i] = R_HG * (R_GT * X_TS.linear().col(2));
   }
   const Eigen::Vector2d p_LR =
       Eigen::Rotation2Dd(-heading[0]) * (p_GS[1] - p_GS[0]).head<2>();  // left sole to right

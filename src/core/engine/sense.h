@@ -35,6 +35,9 @@ struct CheckedSensors {
   std::array<double, 3> accelerometer{};
   std::array<double, 2> torso_angles{};  ///< roll, pitch [rad] (fallback when invalid)
   bool imu_valid = true;
+  /// The FSRs, LoLA order (LFoot FL, FR, RL, RR, then RFoot) [kg]; all 0 when any is invalid
+  /// (kFaultFsr).
+  std::array<double, 8> fsr{};
   std::uint32_t faults = kFaultNone;  ///< SensorFault bits
 };
 
@@ -74,6 +77,10 @@ struct MeasuredCom {
   /// sole, z up), [left, right] [m]. This is the paper's x_m seen from each foot (section 3.1).
   std::array<Eigen::Vector3d, 2> p_SC;
   Eigen::Vector3d p_TC;  ///< CoM in the torso frame [m]
+  /// Each sole's z axis in the frame of p_SC (gravity-aligned, the sole's heading), [left, right]:
+  /// (0, 0, 1) for a sole that the joints and the torso's tilt say is level (the sole tilt of
+  /// core/observer/slow_loop.h) [-].
+  std::array<Eigen::Vector3d, 2> z_S;
   /// The right sole in the left sole's ground frame (the left sole's heading, gravity-aligned,
   /// projected on the ground): the measured step between the feet [m], [rad].
   Pose2 X_LR;

@@ -119,6 +119,7 @@ struct WalkingEngine::Impl {
     non_finite_outputs = 0;
     frame_repeats = engine::FrameRepeatState{};
     request_in_force = WalkRequest{};
+    sole_tilt = observer::SoleTiltState{};  // the robot's calibration: kept by ResetWalk
   }
 
   // Forgets the walk (the next Update starts from the measured posture), keeping the counters.
@@ -702,6 +703,16 @@ struct WalkingEngine::Impl {
     const Eigen::Vector2d raw = x_m - o.expected.p_QC;
     const bool walk = s0.pendulum.type == PhaseType::kWalk;
     UpdateOffsets(raw, walk && s.measurement_ok && !push_hold);
+    if (params.observer.enabled && walk && s.measurement_ok && !push_hold &&
+        o.u >= observer::kSoleTiltPhaseBegin && o.u <= observer::kSoleTiltPhaseEnd) {
+      const std::array<double, 8>& f = s.sensors.fsr;  // LFoot FL, FR, RL, RR, then RFoot
+      const int k = 4 * side;
+      observer::UpdateSoleTilt(side, observer::SoleTilt(s.measured.z_S[side]),
+                               observer::SoleLoadShares(f[k], f[k + 1], f[k + 2], f[k + 3]),
+                               params.cycle_time, params.observer.sole_tilt_time_constant,
+                               params.observer.max_sole_tilt, params.observer.sole_tilt_edge_share,
+                               params.observer.sole_tilt_pitch, &sole_tilt);
+    }
     const double tau = params.observer.bias_time_constant;
     const double e = params.observer.max_error;
     o.innovation =
@@ -1029,6 +1040,7 @@ struct WalkingEngine::Impl {
            MotionOutput* out) {
     JointArray q = PlaceCom(c, &out->debug);
     AddJointFeedback(sensors, push_hold, &q);
+    AddSoleTilt(&q);
     LimitJointRates(&q, &out->debug);
     commanded_roll = c.target.torso_roll;
     commanded_pitch = c.target.torso_pitch;
@@ -1097,6 +1109,22 @@ struct WalkingEngine::Impl {
       (*q)[Index(Joint::kRHipRoll)] += hip;
       body::ClampToLimits(model, q);
     }
+  }
+
+  // Beyond the paper (the slow loop's sole tilt, observer/slow_loop.h): each leg's ankle roll and
+  // pitch targets take that leg's sole tilt estimate, standing and walking (the estimate is learnt
+  // in mid single support and held otherwise), so that the true sole-to-torso orientation is the
+  // commanded one. Closed loop only (observer.enabled), off with sole_tilt_time_constant 0.
+  void AddSoleTilt(JointArray* q) const {
+    const ObserverParams& ob = params.observer;
+    if (!ob.enabled || !(ob.sole_tilt_time_constant > 0.0)) return;
+    const Eigen::Vector2d& l = sole_tilt.tilt[0];
+    const Eigen::Vector2d& r = sole_tilt.tilt[1];
+    (*q)[Index(Joint::kLAnkleRoll)] += l.x();
+    (*q)[Index(Joint::kLAnklePitch)] += l.y();
+    (*q)[Index(Joint::kRAnkleRoll)] += r.x();
+    (*q)[Index(Joint::kRAnklePitch)] += r.y();
+    body::ClampToLimits(model, q);
   }
 
   // Safety: no joint target moves faster than its motor's no-load speed (kFaultRateLimited when it
@@ -1358,6 +1386,7 @@ struct WalkingEngine::Impl {
   observer::RatioEstimate duration_ratio_y;  // executed / planned time of a sideways step
   observer::LateralSums lateral_sums;        // the in-sync phase's expected and measured CoM y
   observer::RhythmState rhythm;              // the lateral rhythm's phase duration factor
+  observer::SoleTiltState sole_tilt;         // each leg's support-sole tilt (slow_loop.h)
   double planned_x_next = 0.0, planned_x_landing = 0.0;
   double sideways_T_next = 0.0;     // T the planner sized the step landing after slot 1 with [s]
   double sideways_T_landing = 0.0;  // the same for the step landing at the end of slot 0 [s]

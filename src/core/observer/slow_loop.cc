@@ -16,6 +16,45 @@ void UpdateComOffset(const Eigen::Vector2d& residual, double dt, double tau, dou
   state->offset = (state->offset + gain * residual).cwiseMax(-m).cwiseMin(m);
 }
 
+Eigen::Vector2d SoleTilt(const Eigen::Vector3d& z_S) noexcept {
+  if (!z_S.allFinite() || !(z_S.squaredNorm() > 0.0)) return Eigen::Vector2d::Zero();
+  return {std::atan2(-z_S.y(), std::hypot(z_S.x(), z_S.z())), std::atan2(z_S.x(), z_S.z())};
+}
+
+SoleLoad SoleLoadShares(double fl, double fr, double rl, double rr) noexcept {
+  const auto pos = [](double f) { return std::isfinite(f) && f > 0.0 ? f : 0.0; };
+  fl = pos(fl);
+  fr = pos(fr);
+  rl = pos(rl);
+  rr = pos(rr);
+  const double total = fl + fr + rl + rr;
+  SoleLoad load;
+  if (!(total >= kSoleTiltMinLoad)) return load;
+  load.left_share = (fl + rl) / total;
+  load.front_share = (fl + fr) / total;
+  load.valid = true;
+  return load;
+}
+
+void UpdateSoleTilt(int side, const Eigen::Vector2d& measured, const SoleLoad& load, double dt,
+                    double tau, double max_tilt, double edge_share, bool pitch,
+                    SoleTiltState* state) noexcept {
+  if (!(tau > 0.0) || !(dt > 0.0) || !measured.allFinite() || side < 0 || side > 1) return;
+  const double e = std::isfinite(edge_share) ? std::clamp(edge_share, 0.0, 0.49) : 0.0;
+  if (e > 0.0 && !load.valid) return;
+  const double m = std::max(0.0, max_tilt);
+  if (measured.cwiseAbs().maxCoeff() > 2.0 * m) return;
+  Eigen::Vector2d& t = state->tilt[static_cast<std::size_t>(side)];
+  const Eigen::Vector2d step = std::min(1.0, dt / tau) * (measured - t);
+  const bool veto = e > 0.0;
+  const bool roll_vetoed = veto && ((step.x() > 0.0 && load.left_share < e) ||
+                                    (step.x() < 0.0 && load.left_share > 1.0 - e));
+  const bool pitch_vetoed = veto && ((step.y() > 0.0 && load.front_share > 1.0 - e) ||
+                                     (step.y() < 0.0 && load.front_share < e));
+  if (!roll_vetoed) t.x() = std::clamp(t.x() + step.x(), -m, m);
+  if (pitch && !pitch_vetoed) t.y() = std::clamp(t.y() + step.y(), -m, m);
+}
+
 void UpdateRatio(double sample, double weight, double tau, double max_change,
                  RatioEstimate* state) noexcept {
   if (!(tau > 0.0) || !(weight > 0.0) || !std::isfinite(sample)) return;

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 
 #include "lipmwalk/joints.h"
 #include "lipmwalk/params.h"
@@ -143,6 +144,71 @@ inline constexpr double kRhythmMaxTurnRate = 0.1;   ///< [rad/s]
 inline constexpr double kRhythmMaxTurnStep = 0.02;  ///< [rad]
 double CapRhythmFactor(double factor, double nominal_duration, const Pose2& planned_speed,
                        const Pose2& requested_speed, const PlannerParams& limits) noexcept;
+
+/// The sole tilt (observer.sole_tilt_time_constant, observer.max_sole_tilt; issue 12,
+/// doc/balance.md "The sole tilt"): an encoder that reads q_true + o makes its servo hold q_target
+/// − o while the engine reads q_target; on a leg with offsets on its roll joints (hip roll, ankle
+/// roll) the true sole-to-torso roll differs from the commanded one by their sum, and in that leg's
+/// support (the sole flat on the floor) the whole body leans by it: on the simulated random:2
+/// (LHipRoll +0.90, LAnkleRoll +0.99 deg) the right swing foot touches down at 50-60 % of the left
+/// support phase and the walk at 0.30 m/s makes 0.19 m/s. The lean shows in the measurement: the
+/// support sole's orientation from the measured joints and the torso's measured tilt, R_GT
+/// R_TS(q_measured), which is level for a flat sole on a flat floor, is tilted by the offsets' sum
+/// (R_TS(q_true)^-1 R_TS(q_true + o), the roll and the pitch axes each). It is a measurement, not a
+/// residual: the correction (the estimate added to the leg's ankle targets) does not change what is
+/// measured, so the estimate is a low-pass of the measurement and no loop can run away.
+
+/// The tilt (roll, pitch) [rad] of a sole whose z axis is `z_S` in a gravity-aligned frame with
+/// the sole's heading (x along the sole's x axis projected on the ground): the rotation
+/// R_y(pitch) R_x(roll) that takes the vertical to z_S; roll = atan2(−z_y, hypot(z_x, z_z)),
+/// pitch = atan2(z_x, z_z). (0, 0) for a non-finite or zero vector.
+Eigen::Vector2d SoleTilt(const Eigen::Vector3d& z_S) noexcept;
+
+/// Each leg's support-sole tilt estimate [left, right], (roll, pitch) [rad].
+struct SoleTiltState {
+  std::array<Eigen::Vector2d, 2> tilt{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+};
+
+/// The part of a support phase whose cycles measure the sole tilt: mid single support, progress
+/// in [kSoleTiltPhaseBegin, kSoleTiltPhaseEnd] (the swing foot is off the floor; at the phase's
+/// ends the feet share the weight).
+inline constexpr double kSoleTiltPhaseBegin = 0.2;
+inline constexpr double kSoleTiltPhaseEnd = 0.7;
+
+/// What the support foot's FSRs say: the share of its load on its left edge (FL + RL) and on its
+/// front (FL + FR), of a total of at least kSoleTiltMinLoad; `valid` false below it (no FSRs, the
+/// foot not loaded).
+struct SoleLoad {
+  double left_share = 0.5;   ///< [-]
+  double front_share = 0.5;  ///< [-]
+  bool valid = false;
+};
+inline constexpr double kSoleTiltMinLoad = 1.0;  ///< [kg], a fifth of the Nao's weight
+/// One foot's FSRs [kg] in LoLA order (FL, FR, RL, RR); negative readings count 0.
+SoleLoad SoleLoadShares(double fl, double fr, double rl, double rr) noexcept;
+
+/// The FSRs' veto (observer.sole_tilt_edge_share, `edge_share` below): the measured tilt is the
+/// offsets' sum only while the sole is flat on the floor. A foot on its edge is tilted on the floor
+/// itself, and the tilt that the ankle's correction adds then shows in the measurement as the
+/// foot's own (measured on the simulated weak_knees robot walking on the spot, no veto: the left
+/// foot carried 96 % of its load on its outer edge, the correction rolled it onto its inner edge,
+/// 93-98 %, and the measured roll followed the estimate to 0.051 rad within 12 s; CoM y-error 1.98
+/// -> 7.74 mm). So an axis's update that would roll the foot further onto the edge that carries
+/// more than 1 − edge_share of its load is not taken: a roll increase (the ankle roll lifts the
+/// sole's left edge) while the left edge carries less than edge_share, a decrease while it carries
+/// more than 1 − edge_share; a pitch increase (the toe down) while the front carries more than
+/// 1 − edge_share, a decrease while it carries less than edge_share. edge_share 0: no veto, and
+/// the FSRs are not read.
+
+/// One cycle of the support leg `side` (0 left, 1 right): per axis (the pitch only with `pitch`;
+/// otherwise it stays), unless the FSRs veto it, tilt += min(1, dt/tau) (measured − tilt), then
+/// clamped to ±max_tilt. A measured tilt beyond 2 max_tilt per axis is no calibration (a foot on
+/// its edge, a fall) and is skipped, as is, with edge_share > 0, a sample without valid FSRs.
+/// tau <= 0, dt <= 0 or a non-finite sample leave the state unchanged.
+/// @param edge_share the veto's share [-], in [0, 0.5) (observer.sole_tilt_edge_share)
+void UpdateSoleTilt(int side, const Eigen::Vector2d& measured, const SoleLoad& load, double dt,
+                    double tau, double max_tilt, double edge_share, bool pitch,
+                    SoleTiltState* state) noexcept;
 
 /// The heat relief (issue 11, doc/soak.md "Fourth round"): how far the commanded CoM is raised
 /// because a knee motor is hot. A bent knee carries the body's weight on a lever that grows with

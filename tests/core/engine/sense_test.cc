@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "core/observer/slow_loop.h"
+
 namespace lipmwalk::engine {
 namespace {
 
@@ -184,6 +186,57 @@ GTEST_TEST(SenseTest, StaleMeasurementTakesTheFallbackEverywhere) {
   EXPECT_EQ(c.gyroscope[2], 0.0);
   EXPECT_EQ(c.torso_angles[0], fb.roll);
   EXPECT_EQ(c.torso_angles[1], fb.pitch);
+}
+
+// The sole tilt of core/observer/slow_loop.h: encoder offsets o on a leg (the servo holds the
+// target minus o; the engine reads the target) with that leg's true sole level on the floor. The
+// measured sole, from the read angles and the torso's true tilt, is tilted by the offsets' sum,
+// roll (hip roll + ankle roll) and pitch (hip pitch + knee + ankle pitch), to first order (the
+// hip roll axis leans by the leg's pitch sum, here within 0.05 rad: second-order terms below 2e-3
+// rad for 2 degree offsets), whatever the posture, so also whatever the correction adds to the
+// targets.
+GTEST_TEST(SenseTest, SoleTiltIsTheSumOfTheLegsEncoderOffsets) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  const double o = 0.0349;  // 2 degrees
+  struct Offsets {
+    double hip_roll, ankle_roll, hip_pitch, knee, ankle_pitch;
+  };
+  const Offsets cases[] = {{-o, -o, 0, 0, 0}, {o, o, 0, 0, 0}, {o, 0, 0, 0, 0},  {0, -o, 0, 0, 0},
+                           {0, 0, 0, -o, -o}, {0, 0, o, o, 0}, {o, -o, o, 0, -o}};
+  for (body::Side side : {body::Side::kLeft, body::Side::kRight}) {
+    const bool left = side == body::Side::kLeft;
+    for (const Offsets& c : cases) {
+      for (int n = 0; n < 20; ++n) {
+        JointArray q{};  // the true angles: a walking posture, the leg's pitch sum within 0.05
+        for (bool l : {true, false}) {
+          q[Index(l ? Joint::kLHipRoll : Joint::kRHipRoll)] = u(rng);
+          q[Index(l ? Joint::kLHipPitch : Joint::kRHipPitch)] = -0.4 + u(rng);
+          q[Index(l ? Joint::kLKneePitch : Joint::kRKneePitch)] = 0.8 + u(rng);
+          q[Index(l ? Joint::kLAnklePitch : Joint::kRAnklePitch)] = -0.4 + u(rng);
+          q[Index(l ? Joint::kLAnkleRoll : Joint::kRAnkleRoll)] = u(rng);
+        }
+        body::LinkPoses poses;
+        body::CalcLinkPoses(Model(), q, &poses);
+        const Eigen::Matrix3d R_ST = body::CalcSolePose(Model(), poses, side).linear().transpose();
+        const double pitch = std::asin(-R_ST(2, 0));  // the torso's tilt that levels the sole
+        const double roll = std::atan2(R_ST(2, 1), R_ST(2, 2));
+        JointArray read = q;
+        read[Index(left ? Joint::kLHipRoll : Joint::kRHipRoll)] += c.hip_roll;
+        read[Index(left ? Joint::kLAnkleRoll : Joint::kRAnkleRoll)] += c.ankle_roll;
+        read[Index(left ? Joint::kLHipPitch : Joint::kRHipPitch)] += c.hip_pitch;
+        read[Index(left ? Joint::kLKneePitch : Joint::kRKneePitch)] += c.knee;
+        read[Index(left ? Joint::kLAnklePitch : Joint::kRAnklePitch)] += c.ankle_pitch;
+        const MeasuredCom level = MeasureCom(Model(), q, roll, pitch);
+        const Eigen::Vector2d t0 = observer::SoleTilt(level.z_S[body::Index(side)]);
+        EXPECT_LT(t0.norm(), 1e-12);  // read without offsets: level
+        const MeasuredCom m = MeasureCom(Model(), read, roll, pitch);
+        const Eigen::Vector2d t = observer::SoleTilt(m.z_S[body::Index(side)]);
+        EXPECT_NEAR(t.x(), c.hip_roll + c.ankle_roll, 2e-3) << left << " " << n;
+        EXPECT_NEAR(t.y(), c.hip_pitch + c.knee + c.ankle_pitch, 2e-3) << left << " " << n;
+      }
+    }
+  }
 }
 
 }  // namespace

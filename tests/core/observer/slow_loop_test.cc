@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 
@@ -251,6 +252,122 @@ GTEST_TEST(SlowLoopTest, RhythmFactorIsCappedWhereTheStepLimitWouldBind) {
   EXPECT_EQ(
       CapRhythmFactor(1.2, T, Pose2{}, Pose2{std::numeric_limits<double>::quiet_NaN(), 0, 0}, lim),
       1.2);
+}
+
+// SoleTilt inverts R_y(pitch) R_x(roll) applied to the vertical, for any length of z_S.
+GTEST_TEST(SlowLoopTest, SoleTiltInvertsPitchAfterRoll) {
+  for (double roll : {-0.3, -0.05, 0.0, 0.02, 0.4}) {
+    for (double pitch : {-0.5, -0.01, 0.0, 0.03, 0.3}) {
+      const Eigen::Vector3d z = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX())) *
+                                Eigen::Vector3d::UnitZ();
+      const Eigen::Vector2d t = SoleTilt(2.5 * z);
+      EXPECT_NEAR(t.x(), roll, 1e-12) << roll << " " << pitch;
+      EXPECT_NEAR(t.y(), pitch, 1e-12) << roll << " " << pitch;
+    }
+  }
+  EXPECT_EQ(SoleTilt(Eigen::Vector3d::UnitZ()), Eigen::Vector2d::Zero());
+  EXPECT_EQ(SoleTilt(Eigen::Vector3d::Zero()), Eigen::Vector2d::Zero());
+  EXPECT_EQ(SoleTilt(Eigen::Vector3d(NAN, 0.0, 1.0)), Eigen::Vector2d::Zero());
+}
+
+// A flat foot's FSRs: the load shares (FL, FR, RL, RR: left edge FL + RL, front FL + FR).
+constexpr SoleLoad kFlat{0.5, 0.5, true};
+constexpr double kEdge = 0.03;  // observer.sole_tilt_edge_share
+
+GTEST_TEST(SlowLoopTest, SoleLoadSharesAreTheEdgesShareOfTheFootsLoad) {
+  const SoleLoad l = SoleLoadShares(1.0, 2.0, 0.5, 1.5);  // 5 kg
+  EXPECT_TRUE(l.valid);
+  EXPECT_DOUBLE_EQ(l.left_share, 1.5 / 5.0);
+  EXPECT_DOUBLE_EQ(l.front_share, 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(SoleLoadShares(-0.02, 2.0, 0.0, 2.0).left_share, 0.0);  // noise below 0
+  EXPECT_FALSE(SoleLoadShares(0.2, 0.2, 0.2, 0.2).valid);                  // below kSoleTiltMinLoad
+  EXPECT_FALSE(SoleLoadShares(NAN, 0.2, 0.2, 0.2).valid);
+}
+
+// A constant measured tilt d of one leg on a flat foot: its estimate approaches d as
+// 1 − (1 − dt/tau)^n (a low-pass of the measurement, which the correction does not change while
+// the foot is flat: slow_loop.h), the other leg's estimate stays; it saturates at ±max_tilt; a
+// sample beyond 2 max_tilt or without valid FSRs is skipped.
+GTEST_TEST(SlowLoopTest, SoleTiltIsALowPassOfTheSupportLegsMeasurement) {
+  const double tau = 1.0, max_tilt = 0.07;
+  const Eigen::Vector2d d(0.033, -0.012);  // random:2's left roll offsets' sum; a pitch
+  SoleTiltState s;
+  const int n = static_cast<int>(std::lround(tau / kDt));
+  for (int k = 0; k < n; ++k) UpdateSoleTilt(0, d, kFlat, kDt, tau, max_tilt, kEdge, true, &s);
+  const double share = 1.0 - std::pow(1.0 - kDt / tau, n);
+  EXPECT_NEAR(s.tilt[0].x(), d.x() * share, 1e-12);
+  EXPECT_NEAR(s.tilt[0].y(), d.y() * share, 1e-12);
+  EXPECT_EQ(s.tilt[1], Eigen::Vector2d::Zero());
+  for (int k = 0; k < 20 * n; ++k) UpdateSoleTilt(0, d, kFlat, kDt, tau, max_tilt, kEdge, true, &s);
+  EXPECT_NEAR(s.tilt[0].x(), d.x(), 1e-8);
+  EXPECT_NEAR(s.tilt[0].y(), d.y(), 1e-8);
+  // the right leg: saturation at max_tilt (a 0.1 rad tilt is within 2 max_tilt)
+  for (int k = 0; k < 20 * n; ++k) {
+    UpdateSoleTilt(1, Eigen::Vector2d(0.1, -0.1), kFlat, kDt, tau, max_tilt, kEdge, true, &s);
+  }
+  EXPECT_DOUBLE_EQ(s.tilt[1].x(), max_tilt);
+  EXPECT_DOUBLE_EQ(s.tilt[1].y(), -max_tilt);
+  // skipped: beyond 2 max_tilt (a foot on its edge), no FSRs, non-finite, tau 0, a bad side
+  const SoleTiltState before = s;
+  UpdateSoleTilt(0, Eigen::Vector2d(0.0, 0.15), kFlat, kDt, tau, max_tilt, kEdge, true, &s);
+  UpdateSoleTilt(0, Eigen::Vector2d(0.01, 0.0), SoleLoad{}, kDt, tau, max_tilt, kEdge, true, &s);
+  UpdateSoleTilt(0, Eigen::Vector2d(NAN, 0.0), kFlat, kDt, tau, max_tilt, kEdge, true, &s);
+  UpdateSoleTilt(0, Eigen::Vector2d(0.01, 0.0), kFlat, kDt, 0.0, max_tilt, kEdge, true, &s);
+  UpdateSoleTilt(2, Eigen::Vector2d(0.01, 0.0), kFlat, kDt, tau, max_tilt, kEdge, true, &s);
+  EXPECT_EQ(s.tilt[0], before.tilt[0]);
+  EXPECT_EQ(s.tilt[1], before.tilt[1]);
+}
+
+// The FSRs' veto: an update that would roll the foot further onto the edge already carrying
+// nearly all its load is not taken (per axis); the opposite update, which lifts that edge, is.
+GTEST_TEST(SlowLoopTest, SoleTiltUpdateDoesNotRollAFootFurtherOntoItsLoadedEdge) {
+  const double tau = 1.0, max_tilt = 0.07, g = kDt / tau;
+  const double lo = 0.5 * kEdge, hi = 1.0 - lo;  // beyond the edge share
+  // on its right edge (the left carries little): a roll increase would lift the left edge further
+  SoleTiltState s;
+  UpdateSoleTilt(0, Eigen::Vector2d(0.02, 0.0), SoleLoad{lo, 0.5, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_EQ(s.tilt[0].x(), 0.0);
+  UpdateSoleTilt(0, Eigen::Vector2d(-0.02, 0.0), SoleLoad{lo, 0.5, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_NEAR(s.tilt[0].x(), -0.02 * g, 1e-15);
+  // on its left edge: a roll decrease is vetoed, an increase taken
+  s = SoleTiltState{};
+  UpdateSoleTilt(1, Eigen::Vector2d(-0.02, 0.0), SoleLoad{hi, 0.5, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_EQ(s.tilt[1].x(), 0.0);
+  UpdateSoleTilt(1, Eigen::Vector2d(0.02, 0.0), SoleLoad{hi, 0.5, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_NEAR(s.tilt[1].x(), 0.02 * g, 1e-15);
+  // pitch: on its toes a pitch increase (toe down) is vetoed, on its heel a decrease; the other
+  // axis is updated all the same
+  s = SoleTiltState{};
+  UpdateSoleTilt(0, Eigen::Vector2d(0.01, 0.02), SoleLoad{0.5, hi, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_EQ(s.tilt[0].y(), 0.0);
+  EXPECT_NEAR(s.tilt[0].x(), 0.01 * g, 1e-15);
+  UpdateSoleTilt(0, Eigen::Vector2d(0.0, -0.02), SoleLoad{0.5, lo, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_EQ(s.tilt[0].y(), 0.0);
+  UpdateSoleTilt(0, Eigen::Vector2d(0.0, -0.02), SoleLoad{0.5, hi, true}, kDt, tau, max_tilt, kEdge,
+                 true, &s);
+  EXPECT_NEAR(s.tilt[0].y(), -0.02 * g, 1e-15);
+}
+
+// Without the pitch the pitch estimate stays 0; with edge_share 0 there is no veto and a sample
+// without FSRs is taken.
+GTEST_TEST(SlowLoopTest, SoleTiltRollAloneAndWithoutTheVeto) {
+  SoleTiltState s;
+  UpdateSoleTilt(0, Eigen::Vector2d(0.02, 0.02), kFlat, kDt, 1.0, 0.07, kEdge, false, &s);
+  EXPECT_NEAR(s.tilt[0].x(), 0.02 * kDt, 1e-15);
+  EXPECT_EQ(s.tilt[0].y(), 0.0);
+  s = SoleTiltState{};
+  UpdateSoleTilt(0, Eigen::Vector2d(0.02, 0.0), SoleLoad{}, kDt, 1.0, 0.07, 0.0, false, &s);
+  EXPECT_NEAR(s.tilt[0].x(), 0.02 * kDt, 1e-15);  // no FSRs, no veto: taken
+  UpdateSoleTilt(0, Eigen::Vector2d(0.02, 0.0), SoleLoad{0.0, 0.5, true}, kDt, 1.0, 0.07, 0.0,
+                 false, &s);
+  EXPECT_GT(s.tilt[0].x(), 0.02 * kDt);  // on its right edge, no veto: taken
 }
 
 }  // namespace
