@@ -703,8 +703,9 @@ struct WalkingEngine::Impl {
     const Eigen::Vector2d raw = x_m - o.expected.p_QC;
     const bool walk = s0.pendulum.type == PhaseType::kWalk;
     UpdateOffsets(raw, walk && s.measurement_ok && !push_hold);
-    if (params.observer.enabled && walk && s.measurement_ok && !push_hold &&
-        o.u >= observer::kSoleTiltPhaseBegin && o.u <= observer::kSoleTiltPhaseEnd) {
+    if (params.observer.enabled && params.observer.sole_tilt_time_constant > 0.0 && walk &&
+        s.measurement_ok && !push_hold && o.u >= observer::kSoleTiltPhaseBegin &&
+        o.u <= observer::kSoleTiltPhaseEnd) {
       const std::array<double, 8>& f = s.sensors.fsr;  // LFoot FL, FR, RL, RR, then RFoot
       const int k = 4 * side;
       observer::UpdateSoleTilt(side, observer::SoleTilt(s.measured.z_S[side]),
