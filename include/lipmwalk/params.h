@@ -343,6 +343,22 @@ struct CaptureParams {
   /// No capture step starts while the requested or the planned walking speed (x or y) exceeds
   /// this [m/s]: at half speed it cost more than it gained (doc/balance.md "The capture step").
   double max_speed = 0.03;
+  /// The backward brace (engine/capture_step.h UpdateBackwardBrace; doc/balance.md "The backward
+  /// brace (push13)"): while the measured CoM deviation e_x (as threshold_x: measured minus
+  /// expected minus bias) is more than this behind on the spot (max_speed), and for hold_time
+  /// after it is back, the swing foot comes down (its lift times hold_lift_scale) so that both
+  /// ankles take the push [m]; 0 = off. Independent of `step`. Why: the paper's correction makes
+  /// the imperfect robots really lift their feet where the open loop shuffles on both, and a
+  /// backward push then tips them over one heel (doc/balance.md).
+  double hold_threshold = 0.0;
+  double hold_time = 1.0;  ///< how long the brace holds after the deviation is back [s]
+  /// The swing foot's lift while the brace holds, a share of the planned lift (0: down, both
+  /// feet on the ground; 1: the lift unchanged, only the correction held) [-]; the share fades
+  /// there and back within kBraceFadeTime (capture_step.h).
+  double hold_lift_scale = 0.0;
+  /// The paper's correction keeps running while the brace holds (false: it holds too; measured:
+  /// then the lateral rocking after a push grows unchecked on two robots, doc/balance.md).
+  bool hold_keeps_correction = true;
 };
 
 struct StiffnessParams {
@@ -556,6 +572,10 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("capture.rate_weight", ca.rate_weight, ParamRange{0.0, 2.0}, "-");
   visit("capture.move_share", ca.move_share, ParamRange{0.05, 1.0}, "-");
   visit("capture.max_speed", ca.max_speed, ParamRange{0.0, 1.0}, "m/s");
+  visit("capture.hold_threshold", ca.hold_threshold, ParamRange{0.0, 0.2}, "m");
+  visit("capture.hold_time", ca.hold_time, ParamRange{0.0, 5.0}, "s");
+  visit("capture.hold_lift_scale", ca.hold_lift_scale, ParamRange{0.0, 1.0}, "-");
+  visit("capture.hold_keeps_correction", ca.hold_keeps_correction, ParamRange{0, 1}, "-");
 }
 
 /// The first problem found in a parameter set.

@@ -87,5 +87,52 @@ GTEST_TEST(CaptureStepSimTest, CaptureStepHoldsABackwardPushTheClosedLoopWithout
   EXPECT_LT(with, -0.005);
 }
 
+// The backward brace (capture.hold_threshold; doc/balance.md "The backward brace (push13)"):
+// nominal robot, seed 1, the default physics step (4 ms), stepping on the spot, a push of 0.1 s
+// towards -x at phase 0.5 of a left support phase. Scanned in steps of 0.0625 N s from 1.5 N s:
+// the closed loop without the brace (main 381f0b3's engine) holds 1.50 and falls from 1.5625 on,
+// the open loop holds 1.5625 and falls from 1.625 on, with the brace at 15 mm (the correction
+// running, capture.hold_keeps_correction) every push up to 1.75 N s is held and 1.8125 falls
+// (with the correction held too: up to 1.8125). 1.6875 N s lies between. On main the key
+// capture.hold_threshold does not exist: the scenario is refused and the test fails.
+RunResult RunBackwardPush(const std::string& loop_and_params, const TempDir& dir,
+                          double* min_pitch) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
+                      << loop_and_params
+                      << "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
+                         "pushes:\n  - {t: 5, impulse_Ns: [-1.6875, 0, 0], duration_s: 0.1, "
+                         "at_support: left, at_phase: 0.5}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  const RunResult result = RunScenario(LoadScenario(file.string()), o);
+  const Log log(dir.path / "out" / "log.csv");
+  const std::vector<double> t = log.Column("time");
+  const std::vector<double> pitch = log.Column("gt_pitch");
+  *min_pitch = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] > 5.0 && t[k] < 7.0) *min_pitch = std::min(*min_pitch, pitch[k]);
+  }
+  return result;
+}
+
+GTEST_TEST(CaptureStepSimTest, BackwardBraceHoldsABackwardPushNeitherLoopHoldsWithoutIt) {
+  const TempDir dir_off("brace_off"), dir_on("brace_on"), dir_open("brace_open");
+  double pitch_off = 0.0, pitch_on = 0.0, pitch_open = 0.0;
+  const RunResult off = RunBackwardPush("closed_loop: true\n", dir_off, &pitch_off);
+  const RunResult on = RunBackwardPush(
+      "closed_loop: true\nparams: {capture: {hold_threshold: 0.015}}\n", dir_on, &pitch_on);
+  const RunResult open = RunBackwardPush("closed_loop: false\n", dir_open, &pitch_open);
+  std::printf("lowest torso pitch after the push: %.3f rad braced, %.3f without, %.3f open loop\n",
+              pitch_on, pitch_off, pitch_open);
+  EXPECT_TRUE(off.fell) << "the closed loop without the brace should not hold 1.6875 N s";
+  EXPECT_TRUE(open.fell) << "the open loop should not hold 1.6875 N s";
+  EXPECT_FALSE(on.fell) << "the backward brace should hold 1.6875 N s";
+  // caught, not a late rebound: the torso tilts back by 0.19 rad at most with the brace
+  // (measured), the two falls pass 0.7 rad
+  EXPECT_GT(pitch_on, -0.3);
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim

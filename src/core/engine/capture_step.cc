@@ -126,6 +126,33 @@ bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noe
          (state.moved_phase == phase_id || state.moved_phase + 1 == phase_id);
 }
 
+bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool valid, double dt,
+                         BackwardBraceState* state) noexcept {
+  if (!(params.hold_threshold > 0.0)) {
+    *state = BackwardBraceState{};
+    return false;
+  }
+  const double step = std::isfinite(dt) ? std::max(0.0, dt) : 0.0;
+  if (valid && std::isfinite(e_x) && e_x < -params.hold_threshold) {
+    state->hold_s = std::max(params.hold_time, step);
+  } else {
+    state->hold_s = std::max(0.0, state->hold_s - step);
+  }
+  const bool holding = state->hold_s > 1e-9;
+  const double target = holding ? std::clamp(params.hold_lift_scale, 0.0, 1.0) : 1.0;
+  const double max_change = step / kBraceFadeTime;
+  state->lift_scale += std::clamp(target - state->lift_scale, -max_change, max_change);
+  return holding;
+}
+
+PhaseFeet BracedFeet(const PhaseFeet& feet, double lift_scale) noexcept {
+  const double k = std::isfinite(lift_scale) ? std::clamp(lift_scale, 0.0, 1.0) : 1.0;
+  PhaseFeet braced = feet;
+  braced.step_height *= k;
+  braced.correction.lift *= k;
+  return braced;
+}
+
 bool CaptureStepPlanning(const CaptureStepState& state, int phase_id) noexcept {
   return state.moved_phase >= 0 && state.moved_phase == phase_id;
 }

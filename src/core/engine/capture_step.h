@@ -43,6 +43,12 @@
 // from the held correction, not from the landing point. Off by default; on the spot only
 // (capture.max_speed): walking, it cost up to 1 N s.
 //
+// The backward brace (UpdateBackwardBrace, BracedFeet; capture.hold_threshold, off by default):
+// the paper's correction makes the imperfect robots lift their feet where the open loop shuffles
+// on both, and a backward push tips a robot in single support over one heel; while the measured
+// CoM is pushed behind, the swing foot comes down (its lift faded to capture.hold_lift_scale) so
+// that both ankles take the push, for capture.hold_time after the deviation is back.
+//
 // Allocation-free, noexcept, no I/O; knows nothing of the simulated robot. Closed loop only
 // (the open loop does not observe the push).
 #pragma once
@@ -91,6 +97,35 @@ bool UpdateCaptureStep(const Params& params, double e_x, double xi_x, bool valid
 /// moved by a capture step, or the in-sync phase is the prop phase after it (the commanded CoM
 /// stays where the plan had it until the gait is back on its plan).
 bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noexcept;
+
+/// The backward brace's state (CaptureParams::hold_threshold).
+struct BackwardBraceState {
+  double hold_s = 0.0;      ///< how long the brace still holds [s]
+  double lift_scale = 1.0;  ///< the share of the planned swing lift commanded now [-]
+};
+
+/// The time over which the swing lift's share fades to hold_lift_scale and back [s]: 0.06 s, five
+/// cycles (a swing foot 17 mm up comes down at about 0.3 m/s instead of landing in one cycle; a
+/// prototype with the instant drop held 1.83 N s backward on the nominal robot against 1.78 with
+/// the fade, doc/balance.md "The backward brace").
+constexpr double kBraceFadeTime = 0.06;
+
+/// One cycle dt [s] of the backward brace (CaptureParams::hold_threshold; doc/balance.md "The
+/// backward brace"): with the deviation e_x [m] (measured minus expected minus bias, x of Q) and
+/// `valid` (a walk phase of the closed loop, stepping on the spot, with a good measurement). When
+/// e_x < −hold_threshold the hold restarts at max(hold_time, dt); otherwise it runs down by dt.
+/// The lift share moves towards hold_lift_scale while it holds and towards 1 after, by at most
+/// dt / kBraceFadeTime per cycle. Returns true while it holds (the engine holds the paper's
+/// correction then, unless hold_keeps_correction). hold_threshold <= 0 (off): never, the state back
+/// to {0, 1}; a non-finite e_x or an invalid cycle starts no hold (a running one runs down).
+/// Allocation-free, noexcept.
+bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool valid, double dt,
+                         BackwardBraceState* state) noexcept;
+
+/// The swing of `feet` with its lift (the planned step_height and a swing correction's extra
+/// lift) times lift_scale (BackwardBraceState::lift_scale, clamped to [0, 1]); the path in x, y
+/// and the yaw are unchanged. Lift scale 0: the swing foot stays on the ground.
+PhaseFeet BracedFeet(const PhaseFeet& feet, double lift_scale) noexcept;
 
 /// Whether the in-sync phase is the one whose landing point was moved (its successor's planning,
 /// PlanAhead, is to be wrapped in UndoCaptureStep and PropAfterCaptureStep).

@@ -142,6 +142,7 @@ struct WalkingEngine::Impl {
     reaction = engine::PushReactionState{};
     capture = engine::CaptureStepState{};
     push_gate = engine::PushGateState{};
+    brace = engine::BackwardBraceState{};
     com_offset = observer::ComOffsetState{};
     heat_relief = observer::HeatReliefState{};
     governor = engine::WalkGovernorState{};
@@ -892,21 +893,34 @@ struct WalkingEngine::Impl {
   // fast loop's deviation e and capture point deviation ξ of this cycle. Writes queue, capture.
   void CaptureStep(bool measurement_ok) {
     if (!params.observer.enabled || !params.capture.step || queue.count == 0) return;
-    // on the spot only (capture.max_speed, the requested and the planned speed: the walk
-    // governor slows a pushed walk): walking, holding the correction costs more than the step
-    // gains (doc/balance.md "The capture step")
-    const Pose2 asked = request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
-    const double v_max = params.capture.max_speed;
-    const bool on_the_spot = std::abs(planner.speed.x) <= v_max &&
-                             std::abs(planner.speed.y) <= v_max && std::abs(asked.x) <= v_max &&
-                             std::abs(asked.y) <= v_max;
-    const bool walk = queue.slot[0].pendulum.type == PhaseType::kWalk && on_the_spot;
+    const bool walk = queue.slot[0].pendulum.type == PhaseType::kWalk && OnTheSpot();
     // the capture point deviation with the rate's share capture.rate_weight (ė is noisy)
     const double xi =
         reaction.e.x() + params.capture.rate_weight * (reaction.xi.x() - reaction.e.x());
     engine::UpdateCaptureStep(params, reaction.e.x(), xi,
                               measurement_ok && walk && reaction.have_last, phase_id, &queue,
                               &capture);
+  }
+
+  // Stepping on the spot, for the capture step and the backward brace (capture.max_speed, the
+  // requested and the planned speed: the walk governor slows a pushed walk): walking, holding the
+  // correction costs more than the step gains (doc/balance.md "The capture step").
+  bool OnTheSpot() const {
+    const Pose2 asked = request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
+    const double v_max = params.capture.max_speed;
+    return std::abs(planner.speed.x) <= v_max && std::abs(planner.speed.y) <= v_max &&
+           std::abs(asked.x) <= v_max && std::abs(asked.y) <= v_max;
+  }
+
+  // Beyond the paper: the backward brace (capture_step.h UpdateBackwardBrace), from the last
+  // cycle's deviation (as PushGateHolds): true while it holds (the paper's correction then holds
+  // too unless capture.hold_keeps_correction); the swing lift's share for CommandWalk. Writes
+  // brace.
+  bool BraceHolds() {
+    const bool valid = params.observer.enabled && reaction.have_last && queue.count > 0 &&
+                       queue.slot[0].pendulum.type == PhaseType::kWalk && OnTheSpot();
+    return engine::UpdateBackwardBrace(params.capture, reaction.e.x(), valid, params.cycle_time,
+                                       &brace);
   }
 
   // 4. Plan: once the commanded time passes the in-sync phase's support change, slot 1 is being
@@ -967,7 +981,9 @@ struct WalkingEngine::Impl {
     const Eigen::Vector2d p_C =
         predicted.p_QC - (crossed ? s1.pendulum.s : Eigen::Vector2d::Zero());
     const double u = engine::PhaseProgress(sc.pendulum, tau_c);
-    const engine::FeetPoses feet = engine::CalcFeetPoses(params, sc.feet, u);
+    // the backward brace brings the swing foot down (capture.hold_lift_scale)
+    const engine::FeetPoses feet =
+        engine::CalcFeetPoses(params, engine::BracedFeet(sc.feet, brace.lift_scale), u);
     engine::PostureTarget& target = c->target;
     target.left = feet.left;
     target.right = feet.right;
@@ -1227,9 +1243,13 @@ struct WalkingEngine::Impl {
     TakeRequest();
     // 2. observe, 3. correct
     const bool push_hold = PushGateHolds();
+    const bool brace_holds = BraceHolds();
     AdvancePhase(sensed, push_hold);
     const Observation obs = Observe(sensed, push_hold, &out.debug);
-    if (obs.correct) Correct(EstimateCom(obs.innovation, obs.expected, &out.debug));
+    if (obs.correct) {
+      const ComEstimate est = EstimateCom(obs.innovation, obs.expected, &out.debug);
+      if (!brace_holds || params.capture.hold_keeps_correction) Correct(est);
+    }
     FastLoop(sensed.measurement_ok, out.debug);
     // 4. plan, 5. control, 6. act
     PlanWhenDue();
@@ -1350,6 +1370,7 @@ struct WalkingEngine::Impl {
   engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
   engine::CaptureStepState capture;          // the capture step forward/backward (capture_step.h)
   engine::PushGateState push_gate;           // a push is not an offset: the slow estimates hold
+  engine::BackwardBraceState brace;          // the backward brace (capture_step.h)
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
   observer::HeatReliefState heat_relief;     // the slow loop's stance raise for hot knees
   engine::WalkGovernorState governor;        // the walk governor's speed scale (walk_governor.h)

@@ -232,5 +232,105 @@ GTEST_TEST(CaptureStepTest, StartsOnceHoldsTheCorrectionForTwoPhasesAndHandsBack
   EXPECT_FALSE(UpdateCaptureStep(params, -0.05, -0.1, true, 3, &q2, &s2));
 }
 
+// The backward brace (UpdateBackwardBrace): a hold starts only behind, beyond hold_threshold, on a
+// valid cycle; it restarts at hold_time and runs down by the cycle time; off clears it.
+GTEST_TEST(CaptureStepTest, BackwardBraceStartsBehindTheThresholdAndHoldsForHoldTime) {
+  CaptureParams p;
+  p.hold_threshold = 0.015;
+  p.hold_time = 0.06;
+  const double dt = 0.012;
+  BackwardBraceState s;
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.014, true, dt, &s));  // not beyond the threshold
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.05, true, dt, &s));    // forward: no
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, false, dt, &s));  // not a valid cycle: no
+  EXPECT_FALSE(UpdateBackwardBrace(p, std::numeric_limits<double>::quiet_NaN(), true, dt, &s));
+  EXPECT_EQ(s.hold_s, 0.0);
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.016, true, dt, &s));
+  EXPECT_NEAR(s.hold_s, 0.06, kExact);
+  // the deviation back: the hold runs down by dt per cycle, 0.06 s = 5 cycles
+  for (int k = 1; k <= 4; ++k) {
+    EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, dt, &s)) << k;
+    EXPECT_NEAR(s.hold_s, 0.06 - k * dt, kExact);
+  }
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, dt, &s));
+  EXPECT_NEAR(s.hold_s, 0.0, kExact);
+  // a running hold restarts at hold_time; an invalid cycle lets it run down
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, false, dt, &s));
+  EXPECT_NEAR(s.hold_s, 0.06 - dt, kExact);
+  // a hold_time below the cycle holds for the cycle
+  p.hold_time = 0.0;
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  EXPECT_NEAR(s.hold_s, dt, kExact);
+  // off: never, the state cleared
+  p.hold_threshold = 0.0;
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, true, dt, &s));
+  EXPECT_EQ(s.hold_s, 0.0);
+  EXPECT_EQ(s.lift_scale, 1.0);
+}
+
+// The lift share moves towards hold_lift_scale while the brace holds and back to 1 after it, by
+// dt / kBraceFadeTime per cycle (0.012 s / 0.06 s = 0.2), never past its target.
+GTEST_TEST(CaptureStepTest, BackwardBraceFadesTheLiftShareDownAndBack) {
+  CaptureParams p;
+  p.hold_threshold = 0.015;
+  p.hold_time = 0.1;
+  p.hold_lift_scale = 0.3;
+  const double dt = 0.012;
+  const double rate = dt / kBraceFadeTime;
+  BackwardBraceState s;
+  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  EXPECT_NEAR(s.lift_scale, 1.0 - rate, kExact);
+  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  EXPECT_NEAR(s.lift_scale, 1.0 - 2.0 * rate, kExact);
+  for (int k = 0; k < 3; ++k) UpdateBackwardBrace(p, -0.02, true, dt, &s);
+  EXPECT_NEAR(s.lift_scale, 0.3, kExact);  // 0.7 to fade at 0.2 a cycle: at its target, not past
+  // released (0.1 s on): back up at the same rate to 1, not past
+  for (int k = 0; k < 8; ++k) EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, dt, &s));
+  EXPECT_NEAR(s.lift_scale, 0.3, kExact);
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, dt, &s));
+  EXPECT_NEAR(s.lift_scale, 0.3 + rate, kExact);
+  for (int k = 0; k < 10; ++k) UpdateBackwardBrace(p, 0.0, true, dt, &s);
+  EXPECT_NEAR(s.lift_scale, 1.0, kExact);
+}
+
+// The braced swing foot: its height is lift_scale times the planned one over the whole swing (the
+// lift profile is linear in the height, swing_trajectory.h), its x, y and yaw are the plan's; the
+// extra lift of a swing correction scales alike; scale 0 keeps the foot on the ground.
+GTEST_TEST(CaptureStepTest, BracedFeetScaleTheSwingLiftAndNothingElse) {
+  const Params params;
+  PhaseFeet feet;
+  feet.support = SupportLeg::kLeft;
+  feet.swing = true;
+  feet.step = Pose2{0.0, -0.1, 0.0};
+  feet.next_step = Pose2{-0.02, 0.1, 0.0};
+  feet.step_height = 0.017;
+  feet.correction.active = true;
+  feet.correction.u0 = 0.2;
+  feet.correction.u1 = 0.8;
+  feet.correction.lift = 0.01;
+  for (double scale : {0.0, 0.4, 1.0}) {
+    const PhaseFeet braced = BracedFeet(feet, scale);
+    EXPECT_NEAR(braced.step_height, scale * 0.017, kExact);
+    EXPECT_NEAR(braced.correction.lift, scale * 0.01, kExact);
+    for (double u : {0.1, 0.5, 0.7}) {
+      const FeetPoses a = CalcFeetPoses(params, feet, u);
+      const FeetPoses b = CalcFeetPoses(params, braced, u);
+      EXPECT_NEAR(b.right.z, scale * a.right.z, kExact) << scale << " " << u;
+      EXPECT_NEAR(b.right.x, a.right.x, kExact);
+      EXPECT_NEAR(b.right.y, a.right.y, kExact);
+      EXPECT_NEAR(b.right.yaw, a.right.yaw, kExact);
+      EXPECT_NEAR(b.left.z, 0.0, kExact);  // the support foot
+    }
+  }
+  EXPECT_GT(CalcFeetPoses(params, feet, 0.5).right.z, 0.017);  // the plan's foot is up
+  EXPECT_NEAR(CalcFeetPoses(params, BracedFeet(feet, 0.0), 0.5).right.z, 0.0, kExact);
+  // out of range: clamped; not finite: the plan's lift
+  EXPECT_NEAR(BracedFeet(feet, 2.0).step_height, 0.017, kExact);
+  EXPECT_NEAR(BracedFeet(feet, -1.0).step_height, 0.0, kExact);
+  EXPECT_NEAR(BracedFeet(feet, std::numeric_limits<double>::quiet_NaN()).step_height, 0.017,
+              kExact);
+}
+
 }  // namespace
 }  // namespace lipmwalk::engine
