@@ -180,3 +180,4 @@ capture:                         # beyond the paper (issue 12): the capture step
   hold_time: 1.0                 # [s] how long the brace holds after the deviation is back
   hold_lift_scale: 0.0           # [-] the swing lift while the brace holds, a share of the planned lift (0: the swing foot down, both ankles take the push; 1: the lift unchanged); fades within 0.06 s
   hold_keeps_correction: true    # the paper's correction keeps running while the brace holds (false: it holds too; then the lateral rocking after a push grew unchecked on worn and random:1)
+  max_turn_rate: 0.1             # [rad/s] neither the capture step nor the brace starts while the requested or the planned turn rate exceeds this (a turn's own x deviation started them; braced, the robot did not turn)

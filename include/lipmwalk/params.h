@@ -359,6 +359,10 @@ struct CaptureParams {
   /// The paper's correction keeps running while the brace holds (false: it holds too; measured:
   /// then the lateral rocking after a push grows unchecked on two robots, doc/balance.md).
   bool hold_keeps_correction = true;
+  /// Neither the capture step nor the backward brace starts while the requested or the planned
+  /// turn rate exceeds this [rad/s] (turning on the spot, the turn's own x deviation started them;
+  /// braced, the robot did not turn: doc/balance.md "The backward brace").
+  double max_turn_rate = 0.1;
 };
 
 struct StiffnessParams {
@@ -576,6 +580,7 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("capture.hold_time", ca.hold_time, ParamRange{0.0, 5.0}, "s");
   visit("capture.hold_lift_scale", ca.hold_lift_scale, ParamRange{0.0, 1.0}, "-");
   visit("capture.hold_keeps_correction", ca.hold_keeps_correction, ParamRange{0, 1}, "-");
+  visit("capture.max_turn_rate", ca.max_turn_rate, ParamRange{0.0, 5.0}, "rad/s");
 }
 
 /// The first problem found in a parameter set.

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -132,6 +133,50 @@ GTEST_TEST(CaptureStepSimTest, BackwardBraceHoldsABackwardPushNeitherLoopHoldsWi
   // caught, not a late rebound: the torso tilts back by 0.19 rad at most with the brace
   // (measured), the two falls pass 0.7 rad
   EXPECT_GT(pitch_on, -0.3);
+}
+
+// The turn gate of the capture step and the brace (capture.max_turn_rate 0.1 rad/s): the worn
+// profile (2 ms physics step), seed 1, turning on the spot at 1.0 rad/s for 8 s with the brace on.
+// Without the gate (max_turn_rate 5) the turn's own x deviation starts the brace and the braced
+// robot turns the wrong way (−0.46 rad/s over the last 6 s, measured, against 1.05 with the brace
+// off); with it the brace never starts and the run is the brace-off one. On main 381f0b3 neither
+// key exists: the scenarios are refused and the test fails.
+double TurnRate(const std::string& params, const TempDir& dir) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 9\nseed: 1\nnoise: default\n"
+                         "closed_loop: true\nrobot_variation: {profile: worn}\n"
+                      << params
+                      << "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 1.0}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  const RunResult result = RunScenario(LoadScenario(file.string()), o);
+  EXPECT_FALSE(result.fell);
+  const Log log(dir.path / "out" / "log.csv");
+  const std::vector<double> t = log.Column("time");
+  const std::vector<double> yaw = log.Column("gt_yaw");
+  // the unwrapped turn over the last 6 s
+  double turned = 0.0, t0 = -1.0, t1 = 0.0;
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    if (t[k] <= 3.0) continue;
+    if (t0 < 0.0) t0 = t[k - 1];
+    turned += std::remainder(yaw[k] - yaw[k - 1], 2.0 * M_PI);
+    t1 = t[k];
+  }
+  return turned / (t1 - t0);
+}
+
+GTEST_TEST(CaptureStepSimTest, TheBraceDoesNotStartWhileTurningOnTheSpot) {
+  const TempDir dir_off("turn_off"), dir_on("turn_on"), dir_ungated("turn_ungated");
+  const double off = TurnRate("", dir_off);
+  const double on = TurnRate("params: {capture: {hold_threshold: 0.015}}\n", dir_on);
+  const double ungated =
+      TurnRate("params: {capture: {hold_threshold: 0.015, max_turn_rate: 5.0}}\n", dir_ungated);
+  std::printf("turn rate at a 1.0 rad/s request: %.3f brace off, %.3f on, %.3f without the gate\n",
+              off, on, ungated);
+  EXPECT_GT(off, 0.85);
+  EXPECT_DOUBLE_EQ(on, off);  // the brace never starts: the same run
+  EXPECT_LT(ungated, 0.5);    // the defect the gate removes
 }
 
 }  // namespace

@@ -126,6 +126,14 @@ bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noe
          (state.moved_phase == phase_id || state.moved_phase + 1 == phase_id);
 }
 
+bool StepsOnTheSpot(const CaptureParams& params, const Pose2& planned,
+                    const Pose2& asked) noexcept {
+  const double v = params.max_speed, w = params.max_turn_rate;
+  // written so that NaN fails every comparison
+  return std::abs(planned.x) <= v && std::abs(planned.y) <= v && std::abs(asked.x) <= v &&
+         std::abs(asked.y) <= v && std::abs(planned.theta) <= w && std::abs(asked.theta) <= w;
+}
+
 bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool valid, double dt,
                          BackwardBraceState* state) noexcept {
   if (!(params.hold_threshold > 0.0)) {

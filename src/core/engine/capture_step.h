@@ -98,6 +98,12 @@ bool UpdateCaptureStep(const Params& params, double e_x, double xi_x, bool valid
 /// stays where the plan had it until the gait is back on its plan).
 bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noexcept;
 
+/// Whether the walk steps on the spot for the capture step and the backward brace: the planned
+/// and the asked speed (m/s, m/s, rad/s) both within capture.max_speed in x and y and within
+/// capture.max_turn_rate in the turn (walking, they cost more than they gained; turning, the
+/// turn's own x deviation started them). Non-finite speeds: false.
+bool StepsOnTheSpot(const CaptureParams& params, const Pose2& planned, const Pose2& asked) noexcept;
+
 /// The backward brace's state (CaptureParams::hold_threshold).
 struct BackwardBraceState {
   double hold_s = 0.0;      ///< how long the brace still holds [s]

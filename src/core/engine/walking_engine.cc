@@ -904,12 +904,12 @@ struct WalkingEngine::Impl {
 
   // Stepping on the spot, for the capture step and the backward brace (capture.max_speed, the
   // requested and the planned speed: the walk governor slows a pushed walk): walking, holding the
-  // correction costs more than the step gains (doc/balance.md "The capture step").
+  // correction costs more than the step gains (doc/balance.md "The capture step"); and not
+  // turning (capture.max_turn_rate: a turn's own x deviation started both, and a braced robot
+  // cannot turn, doc/balance.md "The backward brace").
   bool OnTheSpot() const {
     const Pose2 asked = request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
-    const double v_max = params.capture.max_speed;
-    return std::abs(planner.speed.x) <= v_max && std::abs(planner.speed.y) <= v_max &&
-           std::abs(asked.x) <= v_max && std::abs(asked.y) <= v_max;
+    return engine::StepsOnTheSpot(params.capture, planner.speed, asked);
   }
 
   // Beyond the paper: the backward brace (capture_step.h UpdateBackwardBrace), from the last

@@ -332,5 +332,21 @@ GTEST_TEST(CaptureStepTest, BracedFeetScaleTheSwingLiftAndNothingElse) {
               kExact);
 }
 
+// On the spot for the capture step and the brace: x and y within max_speed, the turn within
+// max_turn_rate, for the planned and the asked speed alike.
+GTEST_TEST(CaptureStepTest, OnTheSpotMeansNeitherWalkingNorTurning) {
+  CaptureParams p;
+  p.max_speed = 0.03;
+  p.max_turn_rate = 0.1;
+  const Pose2 still{0.0, 0.0, 0.0};
+  EXPECT_TRUE(StepsOnTheSpot(p, still, still));
+  EXPECT_TRUE(StepsOnTheSpot(p, Pose2{0.03, -0.03, 0.1}, Pose2{-0.03, 0.03, -0.1}));
+  EXPECT_FALSE(StepsOnTheSpot(p, Pose2{0.031, 0.0, 0.0}, still));   // walking (planned)
+  EXPECT_FALSE(StepsOnTheSpot(p, still, Pose2{0.0, -0.031, 0.0}));  // walking (asked)
+  EXPECT_FALSE(StepsOnTheSpot(p, Pose2{0.0, 0.0, 0.11}, still));    // turning (planned)
+  EXPECT_FALSE(StepsOnTheSpot(p, still, Pose2{0.0, 0.0, -1.0}));    // turning (asked)
+  EXPECT_FALSE(StepsOnTheSpot(p, Pose2{0.0, 0.0, std::numeric_limits<double>::quiet_NaN()}, still));
+}
+
 }  // namespace
 }  // namespace lipmwalk::engine
