@@ -35,13 +35,16 @@ using Log = lipmwalk::sim::testing::LogColumns;
 
 constexpr double kImpulseNs = 1.625;
 
+// The capture step alone: the backward brace (on by default, which holds this push by itself, see
+// below) is off here.
 Log RunPush(bool capture, const TempDir& dir, RunResult* result) {
   const fs::path file = dir.path / "s.yaml";
   std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
                          "closed_loop: true\n"
                          "params: {capture: {step: "
                       << (capture ? "true" : "false")
-                      << ", step_gain: 0.4, rate_weight: 0.0, extra_lift: 0.02, move_share: 0.5}}\n"
+                      << ", step_gain: 0.4, rate_weight: 0.0, extra_lift: 0.02, move_share: 0.5,"
+                         " hold_threshold: 0}}\n"
                          "commands:\n  - {t: 0, mode: stand}\n"
                          "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
                          "pushes:\n  - {t: 5, impulse_Ns: [-"
@@ -95,7 +98,8 @@ GTEST_TEST(CaptureStepSimTest, CaptureStepHoldsABackwardPushTheClosedLoopWithout
 // the open loop holds 1.5625 and falls from 1.625 on, with the brace at 15 mm (the correction
 // running, capture.hold_keeps_correction) every push up to 1.75 N s is held and 1.8125 falls
 // (with the correction held too: up to 1.8125). 1.6875 N s lies between. On main the key
-// capture.hold_threshold does not exist: the scenario is refused and the test fails.
+// capture.hold_threshold does not exist: the scenario is refused and the test fails. The brace is
+// on by default (15 mm); the runs without it say so.
 RunResult RunBackwardPush(const std::string& loop_and_params, const TempDir& dir,
                           double* min_pitch) {
   const fs::path file = dir.path / "s.yaml";
@@ -121,7 +125,8 @@ RunResult RunBackwardPush(const std::string& loop_and_params, const TempDir& dir
 GTEST_TEST(CaptureStepSimTest, BackwardBraceHoldsABackwardPushNeitherLoopHoldsWithoutIt) {
   const TempDir dir_off("brace_off"), dir_on("brace_on"), dir_open("brace_open");
   double pitch_off = 0.0, pitch_on = 0.0, pitch_open = 0.0;
-  const RunResult off = RunBackwardPush("closed_loop: true\n", dir_off, &pitch_off);
+  const RunResult off = RunBackwardPush(
+      "closed_loop: true\nparams: {capture: {hold_threshold: 0}}\n", dir_off, &pitch_off);
   const RunResult on = RunBackwardPush(
       "closed_loop: true\nparams: {capture: {hold_threshold: 0.015}}\n", dir_on, &pitch_on);
   const RunResult open = RunBackwardPush("closed_loop: false\n", dir_open, &pitch_open);
@@ -168,7 +173,7 @@ double TurnRate(const std::string& params, const TempDir& dir) {
 
 GTEST_TEST(CaptureStepSimTest, TheBraceDoesNotStartWhileTurningOnTheSpot) {
   const TempDir dir_off("turn_off"), dir_on("turn_on"), dir_ungated("turn_ungated");
-  const double off = TurnRate("", dir_off);
+  const double off = TurnRate("params: {capture: {hold_threshold: 0}}\n", dir_off);
   const double on = TurnRate("params: {capture: {hold_threshold: 0.015}}\n", dir_on);
   const double ungated =
       TurnRate("params: {capture: {hold_threshold: 0.015, max_turn_rate: 5.0}}\n", dir_ungated);
