@@ -43,8 +43,8 @@
 // from the held correction, not from the landing point. Off by default; on the spot only
 // (capture.max_speed): walking, it cost up to 1 N s.
 //
-// The backward brace (UpdateBackwardBrace, BracedFeet; capture.hold_threshold, on by default at
-// 15 mm):
+// The backward brace (UpdateBackwardBrace, BracedFeet; capture.hold_threshold, off by default:
+// the soak with pushes fell 2.9 times as often with it, doc/balance.md):
 // the paper's correction makes the imperfect robots lift their feet where the open loop shuffles
 // on both, and a backward push tips a robot in single support over one heel; while the measured
 // CoM is pushed behind, the swing foot comes down (its lift faded to capture.hold_lift_scale) so
