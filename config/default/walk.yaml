@@ -182,7 +182,7 @@ capture:                         # beyond the paper (issue 12): the capture step
   rate_weight: 0.0               # [-] the capture point deviation the step follows is e + rate_weight ė/k (1: the LIPM's capture point; ė jumps at each support change)
   move_share: 0.5                # [-] the faster swing: the moved foot reaches its landing point's x, y within this share of the swing left, then comes down (1: at the swing's end)
   max_speed: 0.03                # [m/s] no capture step starts while the requested or the planned walking speed (x or y) exceeds this (at half speed it cost more than it gained)
-  hold_threshold: 0.0            # [m] the backward brace (capture_step.h UpdateBackwardBrace; doc/balance.md "The backward brace"): while the measured CoM deviation is this far behind on the spot (max_speed), and hold_time after, the swing foot comes down (hold_lift_scale) so that both ankles take the push; 0 = off
+  hold_threshold: 0.015          # [m] the backward brace (capture_step.h UpdateBackwardBrace; doc/balance.md "The backward brace"): while the measured CoM deviation is this far behind on the spot (max_speed), and hold_time after, the swing foot comes down (hold_lift_scale) so that both ankles take the push; 0 = off
   hold_time: 1.0                 # [s] how long the brace holds after the deviation is back
   hold_lift_scale: 0.0           # [-] the swing lift while the brace holds, a share of the planned lift (0: the swing foot down, both ankles take the push; 1: the lift unchanged); fades within 0.06 s
   hold_keeps_correction: true    # the paper's correction keeps running while the brace holds (false: it holds too; then the lateral rocking after a push grew unchecked on worn and random:1)

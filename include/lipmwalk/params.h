@@ -384,7 +384,7 @@ struct CaptureParams {
   /// ankles take the push [m]; 0 = off. Independent of `step`. Why: the paper's correction makes
   /// the imperfect robots really lift their feet where the open loop shuffles on both, and a
   /// backward push then tips them over one heel (doc/balance.md).
-  double hold_threshold = 0.0;
+  double hold_threshold = 0.015;
   double hold_time = 1.0;  ///< how long the brace holds after the deviation is back [s]
   /// The swing foot's lift while the brace holds, a share of the planned lift (0: down, both
   /// feet on the ground; 1: the lift unchanged, only the correction held) [-]; the share fades

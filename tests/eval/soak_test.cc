@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <set>
@@ -606,6 +607,34 @@ TEST(SoakGameTest, Random4Seed1HoldsTheBackwardWalkWhoseCoMRunsForward) {
   const sim::RunResult r = sim::RunScenario(sim::ParseScenario(yaml, "random4_seed1.yaml"), ro);
   EXPECT_FALSE(r.fell) << "fell at " << r.fall_time_s << " s of the segment";
   EXPECT_NEAR(r.duration_s, 479.0, 0.02);
+}
+
+// The backward brace (capture.hold_threshold, on by default; set here both ways) in a pushed game: miscalibrated's
+// game of seed 3 with pushes and config/population_limits.yaml (as `lipmwalk-soak --pushes
+// --first-seed 2 --seeds 2 --params config/population_limits.yaml` plays it). Without the brace
+// the robot falls once in its 10 minutes; with 5440b0f's brace it fell 3 times (the brace counted
+// a target or a step list walking off from rest as on the spot, and a walk asked inside the hold
+// was walked with the swing foot down; releasing the hold alone on a walk request left 3). With
+// the brace on the spot for speed requests only (capture_step.h BraceOnTheSpot) the game is the
+// brace-off one: the brace adds no fall (doc/balance.md "The backward brace over the population
+// and in the soak"). About 16 s of CPU.
+TEST(SoakGameTest, TheBackwardBraceAddsNoFallToAPushedGame) {
+  PopulationRobot miscalibrated;
+  miscalibrated.name = "miscalibrated";
+  miscalibrated.kind = "profile";
+  SoakOptions o;
+  o.draw_params = DefaultParams();
+  o.pushes = true;
+  o.minutes = 10.0;
+  o.params = PopulationLimitsParams();
+  o.params.capture.hold_threshold = 0.0;
+  const SoakGameResult off = RunSoakGame(miscalibrated, 3, o);
+  o.params.capture.hold_threshold = 0.015;
+  const SoakGameResult on = RunSoakGame(miscalibrated, 3, o);
+  std::printf("falls in the game: %zu with the brace, %zu without\n", on.falls.size(),
+              off.falls.size());
+  EXPECT_EQ(on.falls.size(), off.falls.size());
+  EXPECT_EQ(on.cycles, off.cycles);
 }
 
 // --first-seed: RunSoak plays seeds first_seed..first_seed + seeds - 1, each the game its seed

@@ -35,7 +35,7 @@ using Log = lipmwalk::sim::testing::LogColumns;
 
 constexpr double kImpulseNs = 1.625;
 
-// The capture step alone: the backward brace (off by default; it holds this push by itself, see
+// The capture step alone: the backward brace (on by default; it holds this push by itself, see
 // below) is off here.
 Log RunPush(bool capture, const TempDir& dir, RunResult* result) {
   const fs::path file = dir.path / "s.yaml";
@@ -99,7 +99,7 @@ GTEST_TEST(CaptureStepSimTest, CaptureStepHoldsABackwardPushTheClosedLoopWithout
 // running, capture.hold_keeps_correction) every push up to 1.75 N s is held and 1.8125 falls
 // (with the correction held too: up to 1.8125). 1.6875 N s lies between. On main the key
 // capture.hold_threshold does not exist: the scenario is refused and the test fails. The runs
-// without the brace say so (it is off by default; they stay right if it is switched on).
+// without the brace switch it off (it is on by default).
 RunResult RunBackwardPush(const std::string& loop_and_params, const TempDir& dir,
                           double* min_pitch) {
   const fs::path file = dir.path / "s.yaml";

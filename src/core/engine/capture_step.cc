@@ -134,6 +134,11 @@ bool StepsOnTheSpot(const CaptureParams& params, const Pose2& planned,
          std::abs(asked.y) <= v && std::abs(planned.theta) <= w && std::abs(asked.theta) <= w;
 }
 
+bool BraceOnTheSpot(const CaptureParams& params, bool speed_request, const Pose2& planned,
+                    const Pose2& asked) noexcept {
+  return speed_request && StepsOnTheSpot(params, planned, asked);
+}
+
 bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool valid, double dt,
                          BackwardBraceState* state) noexcept {
   if (!(params.hold_threshold > 0.0)) {

@@ -43,8 +43,8 @@
 // from the held correction, not from the landing point. Off by default; on the spot only
 // (capture.max_speed): walking, it cost up to 1 N s.
 //
-// The backward brace (UpdateBackwardBrace, BracedFeet; capture.hold_threshold, off by default:
-// the soak with pushes fell 2.9 times as often with it, doc/balance.md):
+// The backward brace (UpdateBackwardBrace, BracedFeet; capture.hold_threshold, on by default at
+// 15 mm, on the spot for speed requests only, BraceOnTheSpot; doc/balance.md):
 // the paper's correction makes the imperfect robots lift their feet where the open loop shuffles
 // on both, and a backward push tips a robot in single support over one heel; while the measured
 // CoM is pushed behind, the swing foot comes down (its lift faded to capture.hold_lift_scale) so
@@ -104,6 +104,17 @@ bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noe
 /// capture.max_turn_rate in the turn (walking, they cost more than they gained; turning, the
 /// turn's own x deviation started them). Non-finite speeds: false.
 bool StepsOnTheSpot(const CaptureParams& params, const Pose2& planned, const Pose2& asked) noexcept;
+
+/// Whether the backward brace may hold: a speed request (`speed_request`) that steps on the spot
+/// (StepsOnTheSpot). A target or a step list is never on the spot for it: walking off from rest
+/// or arriving, its planned speed is near zero too (StepsOnTheSpot takes the planned speed as the
+/// asked one there), and in the soak with pushes the brace counted that as on the spot and fell
+/// 26 times in 3.0 simulated hours against 9 without it (doc/balance.md "The backward brace over
+/// the population and in the soak"). When this is false the engine lets a running hold go at
+/// once (the lift fades back within kBraceFadeTime): a walk asked inside the hold is not walked
+/// with the swing foot down.
+bool BraceOnTheSpot(const CaptureParams& params, bool speed_request, const Pose2& planned,
+                    const Pose2& asked) noexcept;
 
 /// The backward brace's state (CaptureParams::hold_threshold).
 struct BackwardBraceState {

@@ -920,8 +920,11 @@ struct WalkingEngine::Impl {
   // turning (capture.max_turn_rate: a turn's own x deviation started both, and a braced robot
   // cannot turn, doc/balance.md "The backward brace").
   bool OnTheSpot() const {
-    const Pose2 asked = request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
-    return engine::StepsOnTheSpot(params.capture, planner.speed, asked);
+    return engine::StepsOnTheSpot(params.capture, planner.speed, AskedSpeed());
+  }
+  // the asked speed: the request's in speed mode, the planner's for a target or a step list
+  Pose2 AskedSpeed() const {
+    return request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
   }
 
   // Beyond the paper: the backward brace (capture_step.h UpdateBackwardBrace), from the last
@@ -929,8 +932,11 @@ struct WalkingEngine::Impl {
   // too unless capture.hold_keeps_correction); the swing lift's share for CommandWalk. Writes
   // brace.
   bool BraceHolds() {
+    const bool spot = engine::BraceOnTheSpot(
+        params.capture, request.mode == WalkRequest::Mode::kSpeed, planner.speed, AskedSpeed());
+    if (!spot) brace.hold_s = 0.0;  // a walk or a turn asked: let go at once (BraceOnTheSpot)
     const bool valid = params.observer.enabled && reaction.have_last && queue.count > 0 &&
-                       queue.slot[0].pendulum.type == PhaseType::kWalk && OnTheSpot();
+                       queue.slot[0].pendulum.type == PhaseType::kWalk && spot;
     return engine::UpdateBackwardBrace(params.capture, reaction.e.x(), valid, params.cycle_time,
                                        &brace);
   }

@@ -348,5 +348,18 @@ GTEST_TEST(CaptureStepTest, OnTheSpotMeansNeitherWalkingNorTurning) {
   EXPECT_FALSE(StepsOnTheSpot(p, Pose2{0.0, 0.0, std::numeric_limits<double>::quiet_NaN()}, still));
 }
 
+// The brace's on the spot: a speed request that steps on the spot; a target or a step list never
+// (their planned speed, which stands for the asked one, is near zero walking off or arriving).
+GTEST_TEST(CaptureStepTest, TheBraceIsOnTheSpotOnlyForASpeedRequest) {
+  CaptureParams p;
+  p.max_speed = 0.03;
+  p.max_turn_rate = 0.1;
+  const Pose2 still{0.0, 0.0, 0.0};
+  EXPECT_TRUE(BraceOnTheSpot(p, true, still, still));
+  EXPECT_FALSE(BraceOnTheSpot(p, false, still, still));  // a target or a step list from rest
+  EXPECT_FALSE(BraceOnTheSpot(p, true, still, Pose2{0.1, 0.0, 0.0}));  // a walk asked
+  EXPECT_FALSE(BraceOnTheSpot(p, true, still, Pose2{0.0, 0.0, 0.5}));  // a turn asked
+}
+
 }  // namespace
 }  // namespace lipmwalk::engine
