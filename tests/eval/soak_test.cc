@@ -279,6 +279,14 @@ PopulationRobot Nominal() {
   return r;
 }
 
+// A shipped profile of config/robot_variations/ (worn, weak_knees, miscalibrated, ...).
+PopulationRobot ProfileRobot(const std::string& name) {
+  PopulationRobot r;
+  r.name = name;
+  r.kind = "profile";
+  return r;
+}
+
 TEST(SoakGameTest, TwentySecondGameOnTheNominalRobotGivesAConsistentReport) {
   SoakOptions o;
   o.params = DefaultParams();
@@ -375,9 +383,7 @@ TEST(SoakGameTest, ForcedFallIsRecordedWithItsCommandAndTheGameGoesOn) {
 // takes that constant error for motion) and falls within seconds; the shipped defaults' bias
 // estimate holds the 20 s, and so does config/population_limits.yaml (which clips the request).
 TEST(SoakGameTest, BiasEstimateAndPopulationLimitsHoldABackwardRunawayThePapersObserverFallsOn) {
-  PopulationRobot weak;
-  weak.name = "weak_knees";
-  weak.kind = "profile";
+  const PopulationRobot weak = ProfileRobot("weak_knees");
   SoakTimeline tl;
   tl.duration_s = 20.0;
   tl.commands.resize(2);
@@ -496,9 +502,7 @@ TEST(SoakGameTest, PopulationLimitsKeepTheRunawayRobotsFromRunningAway) {
 // the overlay's stance 10 mm higher the knees are less bent (less torque, less copper loss) and
 // stay below the derating threshold: the same 310 s of the same game, no fall.
 TEST(SoakGameTest, PopulationOverlayKeepsWeakKneesCoolInTheGameItFellIn) {
-  PopulationRobot weak;
-  weak.name = "weak_knees";
-  weak.kind = "profile";
+  const PopulationRobot weak = ProfileRobot("weak_knees");
   SoakOptions o;
   o.draw_params = DefaultParams();
   o.params = PopulationLimitsParams();
@@ -562,9 +566,7 @@ double Seed4StepListFall(const PopulationRobot& robot, const Params& params,
 // ef11d20 (this test's first expectation, which passed there) and hold now with and without the
 // governor.
 TEST(SoakGameTest, WalkGovernorHoldsSeed4sStepListsThatFellOnMain) {
-  PopulationRobot worn;
-  worn.name = "worn";
-  worn.kind = "profile";
+  const PopulationRobot worn = ProfileRobot("worn");
   const Params on = PopulationLimitsParams();
   ASSERT_LT(on.planner.governor_min_scale, 1.0);
   ASSERT_TRUE(on.planner.step_list_speed_limit);
@@ -609,8 +611,9 @@ TEST(SoakGameTest, Random4Seed1HoldsTheBackwardWalkWhoseCoMRunsForward) {
   EXPECT_NEAR(r.duration_s, 479.0, 0.02);
 }
 
-// The backward brace (capture.hold_threshold, on by default; set here both ways) in a pushed game: miscalibrated's
-// game of seed 3 with pushes and config/population_limits.yaml (as `lipmwalk-soak --pushes
+// The backward brace (capture.hold_threshold, on by default; set here both ways) in a pushed game:
+// miscalibrated's game of seed 3 with pushes and config/population_limits.yaml (as `lipmwalk-soak
+// --pushes
 // --first-seed 2 --seeds 2 --params config/population_limits.yaml` plays it). Without the brace
 // the robot falls once in its 10 minutes; with 5440b0f's brace it fell 3 times (the brace counted
 // a target or a step list walking off from rest as on the spot, and a walk asked inside the hold
@@ -619,9 +622,7 @@ TEST(SoakGameTest, Random4Seed1HoldsTheBackwardWalkWhoseCoMRunsForward) {
 // brace-off one: the brace adds no fall (doc/balance.md "The backward brace over the population
 // and in the soak"). About 16 s of CPU.
 TEST(SoakGameTest, TheBackwardBraceAddsNoFallToAPushedGame) {
-  PopulationRobot miscalibrated;
-  miscalibrated.name = "miscalibrated";
-  miscalibrated.kind = "profile";
+  const PopulationRobot miscalibrated = ProfileRobot("miscalibrated");
   SoakOptions o;
   o.draw_params = DefaultParams();
   o.pushes = true;

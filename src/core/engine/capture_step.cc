@@ -139,14 +139,16 @@ bool BraceOnTheSpot(const CaptureParams& params, bool speed_request, const Pose2
   return speed_request && StepsOnTheSpot(params, planned, asked);
 }
 
-bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool valid, double dt,
-                         BackwardBraceState* state) noexcept {
+bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_spot, bool valid,
+                         double dt, BackwardBraceState* state) noexcept {
   if (!(params.hold_threshold > 0.0)) {
     *state = BackwardBraceState{};
     return false;
   }
   const double step = std::isfinite(dt) ? std::max(0.0, dt) : 0.0;
-  if (valid && std::isfinite(e_x) && e_x < -params.hold_threshold) {
+  if (!on_the_spot) {
+    state->hold_s = 0.0;  // a walk or a turn asked: let go at once
+  } else if (valid && std::isfinite(e_x) && e_x < -params.hold_threshold) {
     state->hold_s = std::max(params.hold_time, step);
   } else {
     state->hold_s = std::max(0.0, state->hold_s - step);

@@ -110,9 +110,8 @@ bool StepsOnTheSpot(const CaptureParams& params, const Pose2& planned, const Pos
 /// or arriving, its planned speed is near zero too (StepsOnTheSpot takes the planned speed as the
 /// asked one there), and in the soak with pushes the brace counted that as on the spot and fell
 /// 26 times in 3.0 simulated hours against 9 without it (doc/balance.md "The backward brace over
-/// the population and in the soak"). When this is false the engine lets a running hold go at
-/// once (the lift fades back within kBraceFadeTime): a walk asked inside the hold is not walked
-/// with the swing foot down.
+/// the population and in the soak"). When this is false UpdateBackwardBrace lets a running hold
+/// go at once (the lift fades back within kBraceFadeTime).
 bool BraceOnTheSpot(const CaptureParams& params, bool speed_request, const Pose2& planned,
                     const Pose2& asked) noexcept;
 
@@ -129,16 +128,18 @@ struct BackwardBraceState {
 constexpr double kBraceFadeTime = 0.06;
 
 /// One cycle dt [s] of the backward brace (CaptureParams::hold_threshold; doc/balance.md "The
-/// backward brace"): with the deviation e_x [m] (measured minus expected minus bias, x of Q) and
-/// `valid` (a walk phase of the closed loop, stepping on the spot, with a good measurement). When
-/// e_x < −hold_threshold the hold restarts at max(hold_time, dt); otherwise it runs down by dt.
-/// The lift share moves towards hold_lift_scale while it holds and towards 1 after, by at most
-/// dt / kBraceFadeTime per cycle. Returns true while it holds (the engine holds the paper's
-/// correction then, unless hold_keeps_correction). hold_threshold <= 0 (off): never, the state back
-/// to {0, 1}; a non-finite e_x or an invalid cycle starts no hold (a running one runs down).
+/// backward brace"): with the deviation e_x [m] (measured minus expected minus bias, x of Q),
+/// `on_the_spot` (BraceOnTheSpot) and `valid` (a walk phase of the closed loop with a last
+/// deviation). Not on the spot: a running hold ends at once (a walk or a turn asked inside it is
+/// not walked with the swing foot down). Otherwise, when valid and e_x < −hold_threshold the hold
+/// restarts at max(hold_time, dt); else it runs down by dt. The lift share moves towards
+/// hold_lift_scale while it holds and towards 1 after, by at most dt / kBraceFadeTime per cycle.
+/// Returns true while it holds (the engine holds the paper's correction then, unless
+/// hold_keeps_correction). hold_threshold <= 0 (off): never, the state back to {0, 1}; a
+/// non-finite e_x or an invalid cycle starts no hold (a running one runs down).
 /// Allocation-free, noexcept.
-bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool valid, double dt,
-                         BackwardBraceState* state) noexcept;
+bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_spot, bool valid,
+                         double dt, BackwardBraceState* state) noexcept;
 
 /// The swing of `feet` with its lift (the planned step_height and a swing correction's extra
 /// lift) times lift_scale (BackwardBraceState::lift_scale, clamped to [0, 1]); the path in x, y

@@ -934,11 +934,10 @@ struct WalkingEngine::Impl {
   bool BraceHolds() {
     const bool spot = engine::BraceOnTheSpot(
         params.capture, request.mode == WalkRequest::Mode::kSpeed, planner.speed, AskedSpeed());
-    if (!spot) brace.hold_s = 0.0;  // a walk or a turn asked: let go at once (BraceOnTheSpot)
     const bool valid = params.observer.enabled && reaction.have_last && queue.count > 0 &&
-                       queue.slot[0].pendulum.type == PhaseType::kWalk && spot;
-    return engine::UpdateBackwardBrace(params.capture, reaction.e.x(), valid, params.cycle_time,
-                                       &brace);
+                       queue.slot[0].pendulum.type == PhaseType::kWalk;
+    return engine::UpdateBackwardBrace(params.capture, reaction.e.x(), spot, valid,
+                                       params.cycle_time, &brace);
   }
 
   // 4. Plan: once the commanded time passes the in-sync phase's support change, slot 1 is being

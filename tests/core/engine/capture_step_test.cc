@@ -240,31 +240,37 @@ GTEST_TEST(CaptureStepTest, BackwardBraceStartsBehindTheThresholdAndHoldsForHold
   p.hold_time = 0.06;
   const double dt = 0.012;
   BackwardBraceState s;
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.014, true, dt, &s));  // not beyond the threshold
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.05, true, dt, &s));    // forward: no
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, false, dt, &s));  // not a valid cycle: no
-  EXPECT_FALSE(UpdateBackwardBrace(p, std::numeric_limits<double>::quiet_NaN(), true, dt, &s));
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.014, true, true, dt, &s));  // not beyond the threshold
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.05, true, true, dt, &s));    // forward: no
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, true, false, dt, &s));  // not a valid cycle: no
+  EXPECT_FALSE(
+      UpdateBackwardBrace(p, std::numeric_limits<double>::quiet_NaN(), true, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.016, true, dt, &s));
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.016, true, true, dt, &s));
   EXPECT_NEAR(s.hold_s, 0.06, kExact);
   // the deviation back: the hold runs down by dt per cycle, 0.06 s = 5 cycles
   for (int k = 1; k <= 4; ++k) {
-    EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, dt, &s)) << k;
+    EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s)) << k;
     EXPECT_NEAR(s.hold_s, 0.06 - k * dt, kExact);
   }
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, dt, &s));
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.hold_s, 0.0, kExact);
   // a running hold restarts at hold_time; an invalid cycle lets it run down
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, false, dt, &s));
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, false, dt, &s));
   EXPECT_NEAR(s.hold_s, 0.06 - dt, kExact);
+  // not on the spot (a walk or a turn asked): a running hold ends at once, none starts
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.02, false, true, dt, &s));
+  EXPECT_EQ(s.hold_s, 0.0);
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, false, true, dt, &s));
+  EXPECT_EQ(s.hold_s, 0.0);
   // a hold_time below the cycle holds for the cycle
   p.hold_time = 0.0;
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
   EXPECT_NEAR(s.hold_s, dt, kExact);
   // off: never, the state cleared
   p.hold_threshold = 0.0;
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, true, dt, &s));
+  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, true, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
   EXPECT_EQ(s.lift_scale, 1.0);
 }
@@ -279,18 +285,18 @@ GTEST_TEST(CaptureStepTest, BackwardBraceFadesTheLiftShareDownAndBack) {
   const double dt = 0.012;
   const double rate = dt / kBraceFadeTime;
   BackwardBraceState s;
-  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 1.0 - rate, kExact);
-  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, dt, &s));
+  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 1.0 - 2.0 * rate, kExact);
-  for (int k = 0; k < 3; ++k) UpdateBackwardBrace(p, -0.02, true, dt, &s);
+  for (int k = 0; k < 3; ++k) UpdateBackwardBrace(p, -0.02, true, true, dt, &s);
   EXPECT_NEAR(s.lift_scale, 0.3, kExact);  // 0.7 to fade at 0.2 a cycle: at its target, not past
   // released (0.1 s on): back up at the same rate to 1, not past
-  for (int k = 0; k < 8; ++k) EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, dt, &s));
+  for (int k = 0; k < 8; ++k) EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 0.3, kExact);
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, dt, &s));
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 0.3 + rate, kExact);
-  for (int k = 0; k < 10; ++k) UpdateBackwardBrace(p, 0.0, true, dt, &s);
+  for (int k = 0; k < 10; ++k) UpdateBackwardBrace(p, 0.0, true, true, dt, &s);
   EXPECT_NEAR(s.lift_scale, 1.0, kExact);
 }
 
