@@ -47,6 +47,8 @@ body_motion:
   torso_roll_fade_spread: 0.0     # [m] beyond the paper (issue 12, sideways maximum): the torso roll fades to 0 as the soles' lateral distance grows by this beyond the stance's 2 foot_y (doc/balance.md "What limits the maxima"; 0 = off)
   torso_roll_fade_start: 0.0      # [m] the fade begins this far beyond the stance's width (the roll whole up to it)
   max_torso_roll_rate: 0.0        # [rad/s] beyond the paper (issue 12): the commanded torso roll moves at most this fast (doc/balance.md "The torso roll's speed"; 0 = off; measured best 1.0 with the fade)
+  torso_roll_planned: false       # [-] beyond the paper (issue 12): while walking the roll is planned once per phase, A sin(pi/2 min(1, min(u, 1-u)/ramp_share)), A the paper's roll of the phase's middle (doc/balance.md "(roll14)"; off: measured worse in the closed loop; false = the paper's roll every cycle)
+  torso_roll_ramp_share: 0.5      # [-] each quarter-sine ramp of the planned roll (0 at the phase's ends) takes this share of the phase (0.5 = sin(pi u), no flat top)
 
 planner:                         # walk request -> steps
   max_speed_forward: 0.30        # [m/s]

@@ -121,6 +121,23 @@ struct BodyMotionParams {
   /// forward walk's roll, its maximum 0.357 -> 0.177 m/s). Off by default: at 1.0 rad/s two of
   /// walk_scenarios_test's open-loop requests at the limits fail (doc/balance.md).
   double max_torso_roll_rate = 0.0;
+  /// Beyond the paper (issue 12; doc/balance.md "(roll14)"): while walking, the torso roll is
+  /// planned once per phase instead of following the CoM offset cycle by cycle (posture.h
+  /// PlannedTorsoRoll): A·sin(½π min(1, min(u, 1 − u) / torso_roll_ramp_share)), u the commanded
+  /// phase's progress (0 at its begin, 1 at its support change), A the paper's roll (gain, clip,
+  /// fade) of the posture the phase plans for its middle (the pendulum's CoM and the feet at
+  /// u = 0.5); 0 in the start phase. Zero at every support change and continuous across it by
+  /// construction, it leans onto the support foot for the whole phase (the paper's roll swings to
+  /// the other side in the phase's last third at sideways steps, as the soles' middle moves with
+  /// the swing foot). Off by default: measured worse in the closed loop (doc/balance.md). false =
+  /// the paper's roll (engine::CalcTorsoRoll); the stand keeps it either way.
+  bool torso_roll_planned = false;
+  /// Each ramp of the planned roll (torso_roll_planned): the quarter sine from 0 at the phase's
+  /// begin up to the amplitude, and down to 0 at its support change, takes this share of the
+  /// phase [-]; 0.5 = sin(π u), no flat top (the default). The open loop's limit requests hold
+  /// best at 0.10-0.13 (a switch of about 4 rad/s at the support change), which the closed loop
+  /// does not (doc/balance.md "(roll14)").
+  double torso_roll_ramp_share = 0.5;
 };
 
 /// Walk request -> steps.
@@ -498,6 +515,8 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("body_motion.torso_roll_fade_spread", bm.torso_roll_fade_spread, ParamRange{0.0, 0.3}, "m");
   visit("body_motion.torso_roll_fade_start", bm.torso_roll_fade_start, ParamRange{0.0, 0.3}, "m");
   visit("body_motion.max_torso_roll_rate", bm.max_torso_roll_rate, ParamRange{0.0, 20.0}, "rad/s");
+  visit("body_motion.torso_roll_planned", bm.torso_roll_planned, ParamRange{0, 1}, "-");
+  visit("body_motion.torso_roll_ramp_share", bm.torso_roll_ramp_share, ParamRange{0.01, 0.5}, "-");
 
   auto& pl = p.planner;
   visit("planner.max_speed_forward", pl.max_speed_forward, ParamRange{0.0, 0.6}, "m/s");

@@ -94,6 +94,9 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
   EXPECT_EQ(LoadParams({DefaultFile()}).body_motion.max_torso_roll_rate, 0.0);  // off
   EXPECT_EQ(LoadParams({DefaultFile(), a + "torso_roll_rate.yaml"}).body_motion.max_torso_roll_rate,
             1.0);
+  EXPECT_FALSE(LoadParams({DefaultFile()}).body_motion.torso_roll_planned);  // off
+  EXPECT_TRUE(
+      LoadParams({DefaultFile(), a + "torso_roll_planned.yaml"}).body_motion.torso_roll_planned);
   EXPECT_EQ(LoadParams({DefaultFile()}).observer.sole_tilt_time_constant, 0.0);
   EXPECT_GT(LoadParams({DefaultFile(), a + "sole_tilt.yaml"}).observer.sole_tilt_time_constant,
             0.0);
@@ -102,7 +105,7 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
   for (const char* name :
        {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
         "push_gate_off", "push_gate_x_off", "push_damping", "no_lateral_rhythm",
-        "step_ratio_commanded", "turn_limit_off", "torso_roll_rate"}) {
+        "step_ratio_commanded", "turn_limit_off", "torso_roll_rate", "torso_roll_planned"}) {
     EXPECT_NO_THROW(LoadParams({DefaultFile(), ConfigDir() + "/ablations/" + name + ".yaml"}))
         << name;
   }

@@ -46,13 +46,13 @@ using Log = lipmwalk::sim::testing::LogColumns;
 // The mean true y speed over [4 s, 14 s] of a sideways walk at 0.16 m/s [m/s].
 double SidewaysSpeed(int seed, const TempDir& dir, bool* fell) {
   const fs::path file = dir.path / "s.yaml";
-  std::ofstream(file)
-      << "robot: nao_v6\nduration_s: 14\nseed: " << seed
-      << "\nnoise: default\nclosed_loop: true\n"
-         "params: {planner: {max_speed_sideways: 0.24, max_step_sideways: 0.15}, "
-         "body_motion: {torso_roll_fade_spread: 0.04, torso_roll_fade_start: 0.05}}\n"
-         "commands:\n  - {t: 0, mode: stand}\n"
-         "  - {t: 1, mode: speed, vx: 0, vy: 0.16, vtheta: 0}\n";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 14\nseed: " << seed
+                      << "\nnoise: default\nclosed_loop: true\n"
+                         "params: {planner: {max_speed_sideways: 0.24, max_step_sideways: 0.15}, "
+                         "body_motion: {torso_roll_planned: false, torso_roll_fade_spread: 0.04, "
+                         "torso_roll_fade_start: 0.05}}\n"
+                         "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0.16, vtheta: 0}\n";
   RunOptions o;
   o.out_dir = (dir.path / "out").string();
   *fell = RunScenario(LoadScenario(file.string()), o).fell;
@@ -87,7 +87,8 @@ struct DiagonalResult {
 DiagonalResult WalkDiagonal(double vx, double vy, const TempDir& dir) {
   const fs::path file = dir.path / "d.yaml";
   std::ofstream(file) << "robot: nao_v6\nduration_s: 12\nseed: 1\nnoise: default\n"
-                         "closed_loop: false\nparams: {body_motion: {max_torso_roll_rate: 1.0, "
+                         "closed_loop: false\nparams: {body_motion: {torso_roll_planned: false, "
+                         "max_torso_roll_rate: 1.0, "
                          "torso_roll_fade_spread: 0.04, torso_roll_fade_start: 0.05}}\n"
                          "commands:\n  - {t: 0, mode: stand}\n"
                          "  - {t: 1, mode: speed, vx: "
@@ -118,6 +119,61 @@ GTEST_TEST(SidewaysRollFadeSimTest, RollSpeedLimitKeepsTheBackwardDiagonalFromRo
     EXPECT_LT(r.max_roll, 0.125) << vy;
     EXPECT_GT(std::abs(r.speed_y), 0.075) << vy;
   }
+}
+
+// The planned roll (body_motion.torso_roll_planned, posture.h PlannedTorsoRoll; off by default;
+// doc/balance.md "(roll14)") with short ramps (torso_roll_ramp_share 0.12: the roll stays on the
+// support side until the support change and switches there) gives the open loop margin at the
+// planner's limits: side13's grid, the 12 requests of walk_scenarios_test's
+// RequestsAtTheLimitsDoNotFall (walk_forward.yaml: stand 1 s, walk to 12 s, open loop, seed 1:
+// the open loop's motion does not depend on the seed) each under 5 variants of the roll (as it
+// is; its clip max_torso_roll 0.07 or 0.09 rad, ±12 %; its gain torso_roll_per_com_offset 5 or
+// 7 rad/m): fewer of the 60 walks fall than with the paper's roll. Measured (4 ms): the paper's
+// roll 4 of 60 (the diagonals (0.21, 0.085) and (−0.155, −0.085) under the variants), the planned
+// roll 1 (the raised-cosine ramps first tried: 0; over 13 variants, clip 0.06-0.10 rad by 0.005
+// and gain 4, 5, 7, 8: 15 of 156 against 1;
+// ramps 0.15-0.2: 4 of 60, 0.5 (the sine): 3). On main 6fa5482 the keys do not exist: this test
+// fails. The closed loop measures worse with it (doc/balance.md), which is why it is off.
+int LimitRequestFalls(const std::string& roll, const TempDir& dir) {
+  const double requests[12][3] = {{0.30, 0.0, 0.0},   {-0.22, 0.0, 0.0},     {0.0, 0.12, 0.0},
+                                  {0.0, -0.12, 0.0},  {0.0, 0.0, 1.6},       {0.0, 0.0, -1.6},
+                                  {0.21, 0.085, 0.0}, {-0.155, -0.085, 0.0}, {0.30, 0.0, 1.6},
+                                  {0.25, 0.1, -1.0},  {-0.2, 0.05, 1.0},     {0.0, 0.1, 1.2}};
+  const char* variants[5] = {"", ", max_torso_roll: 0.07", ", max_torso_roll: 0.09",
+                             ", torso_roll_per_com_offset: 5.0",
+                             ", torso_roll_per_com_offset: 7.0"};
+  int falls = 0;
+  for (const char* variant : variants) {
+    for (const auto& v : requests) {
+      const fs::path file = dir.path / "g.yaml";
+      std::ofstream(file) << "robot: nao_v6\nduration_s: 12\nseed: 1\nnoise: default\n"
+                             "closed_loop: false\nparams: {body_motion: {"
+                          << roll << variant
+                          << "}}\ncommands:\n  - {t: 0, mode: stand}\n  - {t: 1, mode: speed, vx: "
+                          << v[0] << ", vy: " << v[1] << ", vtheta: " << v[2] << "}\n";
+      RunOptions o;
+      o.write_files = false;
+      o.write_timing = false;
+      const RunResult r = RunScenario(LoadScenario(file.string()), o);
+      if (!r.fell) continue;
+      ++falls;
+      std::printf("%s%s: (%.3f, %.3f, %.2f) fell at %.1f s\n", roll.c_str(), variant, v[0], v[1],
+                  v[2], r.fall_time_s);
+    }
+  }
+  return falls;
+}
+
+GTEST_TEST(SidewaysRollFadeSimTest, PlannedRollWithShortRampsHoldsMoreLimitRequests) {
+  const TempDir dir("planned_roll_grid");
+  const int paper = LimitRequestFalls("torso_roll_planned: false", dir);
+  const int planned =
+      LimitRequestFalls("torso_roll_planned: true, torso_roll_ramp_share: 0.12", dir);
+  std::printf(
+      "limit requests x roll variants, open loop: %d of 60 fell with the paper's roll, %d "
+      "with the planned roll\n",
+      paper, planned);
+  EXPECT_LT(planned, paper);
 }
 
 }  // namespace

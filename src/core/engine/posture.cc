@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 
 namespace lipmwalk::engine {
 
@@ -29,6 +30,13 @@ double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target
   const double spread =
       std::abs(target.left.y - target.right.y) - stance_width - params.torso_roll_fade_start;
   return roll * std::clamp(1.0 - spread / params.torso_roll_fade_spread, 0.0, 1.0);
+}
+
+double PlannedTorsoRoll(double amplitude, double u, double ramp_share) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double share = std::clamp(ramp_share, 1e-3, 0.5);
+  const double v = std::clamp(u, 0.0, 1.0);
+  return amplitude * std::sin(0.5 * kPi * std::min(1.0, std::min(v, 1.0 - v) / share));
 }
 
 double LimitTorsoRollRate(double roll, double last_roll, double max_rate, double dt) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 
 #include "core/body/body_model.h"
 #include "core/body/com_placement.h"
@@ -20,9 +21,12 @@ struct PostureTarget {
   SolePose right;                       ///< right sole in F
   Eigen::Vector3d p_FC{0.0, 0.0, 0.0};  ///< CoM target, from F's origin [m]
   double torso_roll = 0.0;              ///< [rad]
-  double torso_pitch = 0.0;             ///< [rad]
-  double torso_yaw = 0.0;               ///< [rad] in F
-  double arm_swing = 0.0;  ///< left shoulder pitch offset (the right arm gets the opposite) [rad]
+  /// The walk's planned torso roll (PlannedTorsoRoll; BodyMotionParams::torso_roll_planned) [rad];
+  /// NaN = none: the roll is then tied to the CoM offset (CalcTorsoRoll).
+  double planned_torso_roll = std::numeric_limits<double>::quiet_NaN();
+  double torso_pitch = 0.0;  ///< [rad]
+  double torso_yaw = 0.0;    ///< [rad] in F
+  double arm_swing = 0.0;    ///< left shoulder pitch offset (the right arm gets the opposite) [rad]
   /// Weight of the left leg in the shared HipYawPitch (body::SolveLegIk); the engine never
   /// changes it: the mean, whichever leg supports.
   double left_weight = 0.5;
@@ -53,6 +57,18 @@ Eigen::Matrix3d TorsoRotation(double roll, double pitch, double yaw);
 /// lateral distance in F against the stance's stance_width = 2 stance.foot_y [m].
 double CalcTorsoRoll(const BodyMotionParams& params, const PostureTarget& target,
                      double stance_width);
+
+/// The planned torso roll of a walking phase (BodyMotionParams::torso_roll_planned) at its
+/// progress u (0 at the phase's begin, 1 at its support change; clamped to [0, 1]) [rad]:
+/// amplitude·sin(½π e), e = min(1, min(u, 1 − u) / ramp_share): a quarter sine up from 0 over
+/// the phase's first ramp_share, the amplitude on the flat top, a quarter sine down to 0 over its
+/// last ramp_share; ramp_share (clamped to [0.001, 0.5]) 0.5 is sin(π u). amplitude [rad] is the
+/// roll planned for the phase's middle (CalcTorsoRoll of its mid-phase posture). 0 at both ends of
+/// every phase, so continuous across the support change, and with the next phase's amplitude of
+/// the other sign (the other support foot) and the same span its rate is continuous there too;
+/// the fastest rate π |amplitude| / (2 ramp_share span), at the support change, span the phase's
+/// t_e − t_b [s].
+double PlannedTorsoRoll(double amplitude, double u, double ramp_share);
 
 /// The torso roll `roll` [rad] moved at most max_rate·dt from last cycle's commanded `last_roll`
 /// [rad] (max_rate [rad/s], dt [s]); max_rate <= 0 (off) returns `roll`. Beyond the paper

@@ -982,8 +982,9 @@ struct WalkingEngine::Impl {
 
   // The walk's command (eq. 21): the CoM observer.delay ahead, crossing into slot 1 once the
   // commanded time passes the support change (then in slot 1's frame), the feet at that time
-  // (gait_geometry.h, swing_trajectory.h: raised-cosine move and lift) and the CoM's lift with
-  // the swing. Reads queue; writes *c, debug->com_target.
+  // (gait_geometry.h, swing_trajectory.h: raised-cosine move and lift), the CoM's lift with the
+  // swing and, with body_motion.torso_roll_planned, the planned torso roll (posture.h
+  // PlannedTorsoRoll). Reads queue; writes *c, debug->com_target.
   void CommandWalk(Command* c, WalkDebug* debug) const {
     const double delay = params.observer.delay;
     const engine::PhaseSlot& s0 = queue.slot[0];
@@ -1006,6 +1007,24 @@ struct WalkingEngine::Impl {
     target.right = feet.right;
     const double lift = sc.pendulum.type == PhaseType::kWalk ? engine::LiftProfile(u) : 0.0;
     target.p_FC = {p_C.x(), p_C.y(), params.stance.com_height + params.body_motion.com_lift * lift};
+    if (params.body_motion.torso_roll_planned) {
+      // the planned roll (posture.h PlannedTorsoRoll): the paper's roll of the posture the phase
+      // plans for its middle, the pendulum's CoM (less the slow loop's offset, as CommandBody
+      // takes it) and the feet at u = 0.5; none in the start phase (both feet down)
+      double amplitude = 0.0;
+      if (sc.pendulum.type != PhaseType::kStart) {
+        const double t_mid = 0.5 * (sc.pendulum.t_b + sc.pendulum.t_e);
+        const engine::FeetPoses mid_feet =
+            engine::CalcFeetPoses(params, engine::BracedFeet(sc.feet, brace.lift_scale), 0.5);
+        engine::PostureTarget mid;
+        mid.left = mid_feet.left;
+        mid.right = mid_feet.right;
+        mid.p_FC.y() = pendulum::CalcComState(sc.pendulum, t_mid).p_QC.y() - com_offset.offset.y();
+        amplitude = engine::CalcTorsoRoll(params.body_motion, mid, 2.0 * params.stance.foot_y);
+      }
+      target.planned_torso_roll =
+          engine::PlannedTorsoRoll(amplitude, u, params.body_motion.torso_roll_ramp_share);
+    }
     if (crossed) {
       c->phase_id = phase_id + 1;
       c->frame_shift << s1.pendulum.s.x(), s1.pendulum.s.y(), 0.0;
@@ -1031,7 +1050,8 @@ struct WalkingEngine::Impl {
 
   // What every posture gets: the slow loop's CoM offset absorbed and its heat relief (a hot knee
   // gets a higher stance; slow_loop.h; both zero when off), the torso's yaw (the feet's mean),
-  // pitch and roll (section 4: tied to the lateral CoM offset; its speed limited from last
+  // pitch and roll (section 4: tied to the lateral CoM offset, or the walk's planned roll
+  // where CommandWalk set one, body_motion.torso_roll_planned; its speed limited from last
   // cycle's commanded_roll, body_motion.max_torso_roll_rate), the arm swing, the head and the
   // arms (UpdateUpperBody). Writes heat_relief, upper_q, upper_follows_own, *target.
   void CommandBody(const LolaJointArray& joint_temperature, engine::PostureTarget* target) {
@@ -1045,9 +1065,12 @@ struct WalkingEngine::Impl {
     target->p_FC.z() += heat_relief.raise_m;
     target->torso_yaw = 0.5 * (target->left.yaw + target->right.yaw);
     target->torso_pitch = params.stance.torso_pitch;
+    const double roll =
+        std::isnan(target->planned_torso_roll)
+            ? engine::CalcTorsoRoll(params.body_motion, *target, 2.0 * params.stance.foot_y)
+            : target->planned_torso_roll;
     target->torso_roll = engine::LimitTorsoRollRate(
-        engine::CalcTorsoRoll(params.body_motion, *target, 2.0 * params.stance.foot_y),
-        commanded_roll, params.body_motion.max_torso_roll_rate, params.cycle_time);
+        roll, commanded_roll, params.body_motion.max_torso_roll_rate, params.cycle_time);
     target->arm_swing =
         params.body_motion.arm_swing_per_step * 0.5 * (target->right.x - target->left.x);
     UpdateUpperBody(target->arm_swing);

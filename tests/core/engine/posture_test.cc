@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/body/kinematics.h"
 
 namespace lipmwalk::engine {
@@ -131,6 +133,47 @@ GTEST_TEST(PostureTest, TorsoRollRateLimit) {
   }
   EXPECT_EQ(cycles, 27);
   EXPECT_EQ(roll, 0.08);
+}
+
+// The planned roll (body_motion.torso_roll_planned): amplitude·sin(½π e),
+// e = min(1, min(u, 1 − u) / ramp_share): 0 at both ends of the phase, the amplitude on the flat
+// top between the ramps, sin(π/4) of it halfway up a ramp, symmetric about the phase's middle, u
+// clamped to [0, 1]; ramp_share 0.5 is sin(π u); the fastest rate π |amplitude| / (2 ramp_share)
+// per unit of u, at the ends, where the next phase (the other foot, the amplitude of the other
+// sign) goes on at the same rate: the roll's rate is continuous across the support change.
+GTEST_TEST(PostureTest, PlannedTorsoRoll) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double a = -0.08, share = 0.12;
+  EXPECT_EQ(PlannedTorsoRoll(a, 0.0, share), 0.0);  // the phase's begin: the support change
+  EXPECT_NEAR(PlannedTorsoRoll(a, 1.0, share), 0.0, 1e-15);  // its end: the next one
+  EXPECT_EQ(PlannedTorsoRoll(a, -0.3, share), 0.0);          // clamped
+  EXPECT_NEAR(PlannedTorsoRoll(a, 1.4, share), 0.0, 1e-15);
+  EXPECT_NEAR(PlannedTorsoRoll(a, 0.06, share), std::sin(kPi / 4) * a, 1e-15);  // halfway up
+  EXPECT_NEAR(PlannedTorsoRoll(a, 0.94, share), std::sin(kPi / 4) * a, 1e-15);  // and down
+  for (const double u : {0.12, 0.3, 0.5, 0.7, 0.88}) {
+    EXPECT_NEAR(PlannedTorsoRoll(a, u, share), a, 1e-15) << u;  // the flat top
+  }
+  for (const double u : {0.01, 0.05, 0.1, 0.2, 0.37}) {  // symmetric about u = 0.5
+    EXPECT_NEAR(PlannedTorsoRoll(a, u, share), PlannedTorsoRoll(a, 1.0 - u, share), 1e-15) << u;
+  }
+  for (const double u : {0.1, 0.25, 0.5, 0.8}) {  // ramp_share 0.5: sin(π u), no flat top
+    EXPECT_NEAR(PlannedTorsoRoll(a, u, 0.5), a * std::sin(kPi * u), 1e-15) << u;
+  }
+  // the rate by finite differences: π a / (2 share) leaving the support change, the same
+  // arriving at the next one with the next phase's amplitude −a, and never faster
+  const double h = 1e-7;
+  const double leaving = PlannedTorsoRoll(a, h, share) / h;
+  const double arriving =
+      (PlannedTorsoRoll(-a, 1.0, share) - PlannedTorsoRoll(-a, 1.0 - h, share)) / h;
+  EXPECT_NEAR(leaving, kPi * a / (2 * share), 1e-4);
+  EXPECT_NEAR(arriving, leaving, 1e-4);
+  double steepest = 0.0;
+  for (double u = 0.0; u <= 1.0 - h; u += 1e-3) {
+    steepest = std::max(
+        steepest, std::abs(PlannedTorsoRoll(a, u + h, share) - PlannedTorsoRoll(a, u, share)) / h);
+  }
+  EXPECT_LE(steepest, kPi * std::abs(a) / (2 * share) + 1e-4);
+  EXPECT_EQ(PlannedTorsoRoll(0.0, 0.5, share), 0.0);  // no amplitude (the start phase): no roll
 }
 
 GTEST_TEST(PostureTest, StiffnessByGroup) {
