@@ -281,16 +281,31 @@ struct ObserverParams {
   /// constant (in seconds of mid single support) of each leg's support-sole tilt (roll, pitch),
   /// measured from the joint angles and the torso's tilt, which is 0 on a flat floor; the leg's
   /// ankle targets take the estimate, so that an encoder offset on the leg's roll or pitch joints
-  /// (their sum) no longer tilts the body in that leg's support; 0 = off [s].
-  double sole_tilt_time_constant = 0.0;
+  /// (their sum) no longer tilts the body in that leg's support; 0 = off; 0.5 s since tilt14 (on
+  /// by default: doc/balance.md "(tilt14)") [s].
+  double sole_tilt_time_constant = 0.5;
   /// Saturation of each leg's sole tilt estimate per axis [rad].
   double max_sole_tilt = 0.07;
   /// The sole tilt's FSR veto: an update that would roll the support foot further onto the edge
   /// (or toe, heel) carrying more than 1 − this share of its load is not taken; 0 = no veto (the
   /// FSRs not read) [-].
-  double sole_tilt_edge_share = 0.03;
+  double sole_tilt_edge_share = 0.0;
   /// The sole tilt's pitch: false = the roll alone (the pitch estimate stays 0) [-].
   bool sole_tilt_pitch = false;
+  /// The sole tilt's common part that the correction leaves out (tilt14, doc/balance.md
+  /// "(tilt14)"): the torso angle's bias (the IMU's mount, its filter) shows in both legs' measured
+  /// sole tilt alike and is no leg's calibration; the correction takes each leg's half of the legs'
+  /// difference and, of their mean, only what exceeds this deadband per axis; 0 = each leg's
+  /// estimate as measured (fwd13) [rad].
+  double sole_tilt_common_deadband = 0.02;
+  /// The sole tilt learnt standing too (tilt14): while the engine stands with both feet loaded,
+  /// each leg's sole tilt is measured and low-passed as in mid single support (no FSR veto);
+  /// false = walking alone (fwd13) [-].
+  bool sole_tilt_standing = true;
+  /// The sole tilt's flat-sole gate (tilt14): a walking sample is taken only while the support
+  /// foot's FSRs put at least this share of its load on each of its two edges (left, right), the
+  /// sole flat on the floor; 0 = no gate [-].
+  double sole_tilt_flat_share = 0.1;
 };
 
 /// Joint stiffness, 0..1 (the Nao's stiffness scale).
@@ -572,6 +587,10 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("observer.max_sole_tilt", ob.max_sole_tilt, ParamRange{0.0, 0.15}, "rad");
   visit("observer.sole_tilt_edge_share", ob.sole_tilt_edge_share, ParamRange{0.0, 0.45}, "-");
   visit("observer.sole_tilt_pitch", ob.sole_tilt_pitch, ParamRange{0, 1}, "-");
+  visit("observer.sole_tilt_common_deadband", ob.sole_tilt_common_deadband, ParamRange{0.0, 0.1},
+        "rad");
+  visit("observer.sole_tilt_standing", ob.sole_tilt_standing, ParamRange{0, 1}, "-");
+  visit("observer.sole_tilt_flat_share", ob.sole_tilt_flat_share, ParamRange{0.0, 0.45}, "-");
 
   auto& re = p.reaction;
   visit("reaction.step", re.step, ParamRange{0, 1}, "-");

@@ -80,8 +80,8 @@ void DiscardStaleMeasurement(const SensorFallback& fallback, CheckedSensors* sen
   sensors->faults |= kFaultFrozenFrame;
 }
 
-MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double roll,
-                       double pitch) {
+MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double roll, double pitch,
+                       bool sole_axes) {
   body::LinkPoses poses;
   body::CalcLinkPoses(model, q, &poses);
   MeasuredCom m;
@@ -102,7 +102,8 @@ MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double
     const Eigen::Vector3d p_GSC = R_GT * m.p_TC - p_GS[i];  // sole to CoM, in G
     const Eigen::AngleAxisd R_HG(-heading[i], Eigen::Vector3d::UnitZ());
     m.p_SC[i] = R_HG * p_GSC;
-    m.z_S[i] = R_HG * (R_GT * X_TS.linear().col(2));
+    m.z_S[i] = sole_axes ? Eigen::Vector3d(R_HG * (R_GT * X_TS.linear().col(2)))
+                         : Eigen::Vector3d::UnitZ();
   }
   const Eigen::Vector2d p_LR =
       Eigen::Rotation2Dd(-heading[0]) * (p_GS[1] - p_GS[0]).head<2>();  // left sole to right

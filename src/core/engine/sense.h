@@ -87,8 +87,10 @@ struct MeasuredCom {
 };
 
 /// The CoM relative to both soles from the measured joint angles and the torso roll/pitch
-/// (R_GT = Ry(pitch) Rx(roll), yaw free). Per cycle, no allocation.
-MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double roll,
-                       double pitch);
+/// (R_GT = Ry(pitch) Rx(roll), yaw free). Per cycle, no allocation. `sole_axes` false leaves z_S
+/// at (0, 0, 1) and skips their rotation (the engine asks for them only with the sole tilt on,
+/// tilt14: its cost when off).
+MeasuredCom MeasureCom(const body::BodyModel& model, const JointArray& q, double roll, double pitch,
+                       bool sole_axes = true);
 
 }  // namespace lipmwalk::engine

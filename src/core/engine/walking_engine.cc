@@ -493,7 +493,9 @@ struct WalkingEngine::Impl {
                                   GyroMotionNow(), kGyroBias, &gyro_yaw);
       if (queue.count == 0) X_WQ.theta = WrapAngle(X_WQ.theta + standing_turn);
     }
-    const Sensed s{sensors, roll, pitch, engine::MeasureCom(model, sensors.q, roll, pitch),
+    const bool sole_axes = params.observer.enabled && params.observer.sole_tilt_time_constant > 0.0;
+    const Sensed s{sensors, roll, pitch,
+                   engine::MeasureCom(model, sensors.q, roll, pitch, sole_axes),
                    !(sensors.faults & (kFaultJointPosition | kFaultImu))};
     debug->feet_measured = s.measured.X_LR;
     return s;
@@ -679,10 +681,32 @@ struct WalkingEngine::Impl {
       debug->com_measured = ToArray(engine::SupportSolePoint(params, SupportLeg::kLeft) +
                                     s.measured.p_SC[0].head<2>());
       debug->com_estimated = debug->com_expected;
+      UpdateStandingSoleTilt(s);
     } else {
       ObserveWalk(s, push_hold, &o, debug);
     }
     return o;
+  }
+
+  // Standing (tilt14, observer.sole_tilt_standing): each leg's sole tilt measured and low-passed
+  // while both feet are loaded, without the FSR veto (observer/slow_loop.h). Reads s; writes
+  // sole_tilt.
+  void UpdateStandingSoleTilt(const Sensed& s) {
+    const ObserverParams& ob = params.observer;
+    if (!ob.enabled || !ob.sole_tilt_standing || !(ob.sole_tilt_time_constant > 0.0) ||
+        !s.measurement_ok) {
+      return;
+    }
+    const std::array<double, 8>& f = s.sensors.fsr;  // LFoot FL, FR, RL, RR, then RFoot
+    const observer::SoleLoad l = observer::SoleLoadShares(f[0], f[1], f[2], f[3]);
+    const observer::SoleLoad r = observer::SoleLoadShares(f[4], f[5], f[6], f[7]);
+    if (!l.valid || !r.valid) return;
+    observer::UpdateSoleTilt(0, observer::SoleTilt(s.measured.z_S[0]), l, params.cycle_time,
+                             ob.sole_tilt_time_constant, ob.max_sole_tilt, 0.0, ob.sole_tilt_pitch,
+                             &sole_tilt);
+    observer::UpdateSoleTilt(1, observer::SoleTilt(s.measured.z_S[1]), r, params.cycle_time,
+                             ob.sole_tilt_time_constant, ob.max_sole_tilt, 0.0, ob.sole_tilt_pitch,
+                             &sole_tilt);
   }
 
   // The measured CoM in the in-sync walking frame Q(u) against the in-sync pendulum's (eq. 10);
@@ -706,14 +730,18 @@ struct WalkingEngine::Impl {
     UpdateOffsets(raw, walk && s.measurement_ok && !push_hold);
     if (params.observer.enabled && params.observer.sole_tilt_time_constant > 0.0 && walk &&
         s.measurement_ok && !push_hold && o.u >= observer::kSoleTiltPhaseBegin &&
-        o.u <= observer::kSoleTiltPhaseEnd) {
+        o.u <= observer::kSoleTiltPhaseEnd &&
+        std::abs(s0.feet.step.theta) <= observer::kSoleTiltMaxTurnStep) {
       const std::array<double, 8>& f = s.sensors.fsr;  // LFoot FL, FR, RL, RR, then RFoot
       const int k = 4 * side;
-      observer::UpdateSoleTilt(side, observer::SoleTilt(s.measured.z_S[side]),
-                               observer::SoleLoadShares(f[k], f[k + 1], f[k + 2], f[k + 3]),
-                               params.cycle_time, params.observer.sole_tilt_time_constant,
-                               params.observer.max_sole_tilt, params.observer.sole_tilt_edge_share,
-                               params.observer.sole_tilt_pitch, &sole_tilt);
+      const observer::SoleLoad load = observer::SoleLoadShares(f[k], f[k + 1], f[k + 2], f[k + 3]);
+      // tilt14: only while the sole is flat by its FSRs (observer.sole_tilt_flat_share)
+      if (observer::SoleIsFlat(load, params.observer.sole_tilt_flat_share)) {
+        observer::UpdateSoleTilt(
+            side, observer::SoleTilt(s.measured.z_S[side]), load, params.cycle_time,
+            params.observer.sole_tilt_time_constant, params.observer.max_sole_tilt,
+            params.observer.sole_tilt_edge_share, params.observer.sole_tilt_pitch, &sole_tilt);
+      }
     }
     const double tau = params.observer.bias_time_constant;
     const double e = params.observer.max_error;
@@ -1142,8 +1170,10 @@ struct WalkingEngine::Impl {
   void AddSoleTilt(JointArray* q) const {
     const ObserverParams& ob = params.observer;
     if (!ob.enabled || !(ob.sole_tilt_time_constant > 0.0)) return;
-    const Eigen::Vector2d& l = sole_tilt.tilt[0];
-    const Eigen::Vector2d& r = sole_tilt.tilt[1];
+    const std::array<Eigen::Vector2d, 2> c =
+        observer::SoleTiltCorrection(sole_tilt, ob.sole_tilt_common_deadband, ob.max_sole_tilt);
+    const Eigen::Vector2d& l = c[0];
+    const Eigen::Vector2d& r = c[1];
     (*q)[Index(Joint::kLAnkleRoll)] += l.x();
     (*q)[Index(Joint::kLAnklePitch)] += l.y();
     (*q)[Index(Joint::kRAnkleRoll)] += r.x();

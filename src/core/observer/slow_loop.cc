@@ -55,6 +55,30 @@ void UpdateSoleTilt(int side, const Eigen::Vector2d& measured, const SoleLoad& l
   if (pitch && !pitch_vetoed) t.y() = std::clamp(t.y() + step.y(), -m, m);
 }
 
+bool SoleIsFlat(const SoleLoad& load, double flat_share) noexcept {
+  if (!(flat_share > 0.0)) return true;
+  return load.valid && load.left_share >= flat_share && load.left_share <= 1.0 - flat_share;
+}
+
+std::array<Eigen::Vector2d, 2> SoleTiltCorrection(const SoleTiltState& state, double deadband,
+                                                  double max_tilt) noexcept {
+  const double m = std::max(0.0, max_tilt);
+  if (!(deadband > 0.0) || !std::isfinite(deadband)) {
+    return {state.tilt[0].cwiseMax(-m).cwiseMin(m), state.tilt[1].cwiseMax(-m).cwiseMin(m)};
+  }
+  std::array<Eigen::Vector2d, 2> out;
+  for (int a = 0; a < 2; ++a) {
+    const double l = state.tilt[0][a];
+    const double r = state.tilt[1][a];
+    const double d = 0.5 * (l - r);
+    const double c = 0.5 * (l + r);
+    const double c_out = std::copysign(std::max(0.0, std::abs(c) - deadband), c);
+    out[0][a] = std::clamp(c_out + d, -m, m);
+    out[1][a] = std::clamp(c_out - d, -m, m);
+  }
+  return out;
+}
+
 void UpdateRatio(double sample, double weight, double tau, double max_change,
                  RatioEstimate* state) noexcept {
   if (!(tau > 0.0) || !(weight > 0.0) || !std::isfinite(sample)) return;

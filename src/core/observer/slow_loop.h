@@ -174,6 +174,12 @@ struct SoleTiltState {
 /// ends the feet share the weight).
 inline constexpr double kSoleTiltPhaseBegin = 0.2;
 inline constexpr double kSoleTiltPhaseEnd = 0.7;
+/// Nor while the phase's step turns by more than this (tilt14): a turn's steps taught a tilt that
+/// cost the turning maximum (quick protocol's ramp points as single runs, 1.75 rad/s requested:
+/// nominal 81.2 -> 77.2, miscalibrated 85.6 -> 78.2, weak_knees 91.4 -> 79.4 deg/s with turns
+/// sampled; doc/balance.md "(tilt14)"). The rhythm's threshold (kRhythmMaxTurnStep), for the same
+/// reason: straight walking is where the estimate is meant to be learnt.
+inline constexpr double kSoleTiltMaxTurnStep = 0.02;  ///< [rad]
 
 /// What the support foot's FSRs say: the share of its load on its left edge (FL + RL) and on its
 /// front (FL + FR), of a total of at least kSoleTiltMinLoad; `valid` false below it (no FSRs, the
@@ -209,6 +215,24 @@ SoleLoad SoleLoadShares(double fl, double fr, double rl, double rr) noexcept;
 void UpdateSoleTilt(int side, const Eigen::Vector2d& measured, const SoleLoad& load, double dt,
                     double tau, double max_tilt, double edge_share, bool pitch,
                     SoleTiltState* state) noexcept;
+
+/// The flat-sole gate (tilt14, observer.sole_tilt_flat_share): true while the sole is flat by its
+/// FSRs, each of its two edges (left FL + RL, right FR + RR) carrying at least `flat_share` of the
+/// load; always true for flat_share <= 0 (no gate), false without valid FSRs otherwise.
+bool SoleIsFlat(const SoleLoad& load, double flat_share) noexcept;
+
+/// The sole tilt correction (tilt14, observer.sole_tilt_common_deadband; doc/balance.md
+/// "(tilt14)"): the measured sole tilt is R_GT R_TS(q): the torso angle's bias b (an IMU mounted
+/// tilted, the simulator's per-seed angle bias) enters both legs' measurement alike, m_i = o_i + b
+/// with o_i the leg's offsets' sum (measured standing, both feet flat, nominal robot, seed 1: both
+/// legs +0.0098 rad; the miscalibrated profile, IMU roll bias +0.0087 rad more: left 0.0349, right
+/// 0.0177). Added to both ankles, b tilts the body by b against a level torso. So the correction
+/// is split into the legs' half difference d = (t_L − t_R)/2, which b does not enter, and the
+/// common part c = (t_L + t_R)/2, which is b plus the legs' mean offset and is taken only beyond
+/// `deadband`: c' = sign(c) max(0, |c| − deadband); left c' + d, right c' − d, per axis, each
+/// clamped to ±max_tilt. deadband 0 (or not finite or negative): the estimates as they are.
+std::array<Eigen::Vector2d, 2> SoleTiltCorrection(const SoleTiltState& state, double deadband,
+                                                  double max_tilt) noexcept;
 
 /// The heat relief (issue 11, doc/soak.md "Fourth round"): how far the commanded CoM is raised
 /// because a knee motor is hot. A bent knee carries the body's weight on a lever that grows with

@@ -239,5 +239,28 @@ GTEST_TEST(SenseTest, SoleTiltIsTheSumOfTheLegsEncoderOffsets) {
   }
 }
 
+// Without the sole axes (tilt14: the engine asks for them only with the sole tilt on) every other
+// output is the same to the bit and z_S is the vertical.
+GTEST_TEST(SenseTest, WithoutSoleAxesOnlyTheSoleAxesAreLeftOut) {
+  JointArray q{};
+  q[Index(Joint::kLHipRoll)] = 0.05;
+  q[Index(Joint::kLHipPitch)] = -0.4;
+  q[Index(Joint::kLKneePitch)] = 0.8;
+  q[Index(Joint::kLAnklePitch)] = -0.4;
+  q[Index(Joint::kRAnkleRoll)] = -0.03;
+  q[Index(Joint::kRKneePitch)] = 0.5;
+  const MeasuredCom with = MeasureCom(Model(), q, 0.02, -0.03, true);
+  const MeasuredCom without = MeasureCom(Model(), q, 0.02, -0.03, false);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(with.p_SC[i], without.p_SC[i]);
+    EXPECT_EQ(without.z_S[i], Eigen::Vector3d::UnitZ());
+    EXPECT_GT((with.z_S[i] - Eigen::Vector3d::UnitZ()).norm(), 1e-3);  // tilted: it was computed
+  }
+  EXPECT_EQ(with.p_TC, without.p_TC);
+  EXPECT_EQ(with.X_LR.x, without.X_LR.x);
+  EXPECT_EQ(with.X_LR.y, without.X_LR.y);
+  EXPECT_EQ(with.X_LR.theta, without.X_LR.theta);
+}
+
 }  // namespace
 }  // namespace lipmwalk::engine

@@ -370,5 +370,59 @@ GTEST_TEST(SlowLoopTest, SoleTiltRollAloneAndWithoutTheVeto) {
   EXPECT_GT(s.tilt[0].x(), 0.02 * kDt);  // on its right edge, no veto: taken
 }
 
+// tilt14's correction: each leg takes half the legs' difference, which a torso angle bias b (in
+// both measurements alike) does not enter, and of their mean only what exceeds the deadband. A
+// bias alone (both legs b, |b| within the deadband) corrects nothing; an offset o on one leg
+// with the bias: the legs differ by o, each takes o/2 of it, and the mean o/2 + b beyond the
+// deadband; deadband 0 is the estimates as they are; the result is clamped to +-max_tilt.
+GTEST_TEST(SlowLoopTest, SoleTiltCorrectionLeavesOutACommonBiasWithinTheDeadband) {
+  const double db = 0.02, max_tilt = 0.07;
+  SoleTiltState s;
+  s.tilt = {Eigen::Vector2d(0.0098, -0.004), Eigen::Vector2d(0.0098, -0.004)};  // the IMU's bias
+  std::array<Eigen::Vector2d, 2> c = SoleTiltCorrection(s, db, max_tilt);
+  EXPECT_EQ(c[0], Eigen::Vector2d::Zero());
+  EXPECT_EQ(c[1], Eigen::Vector2d::Zero());
+  // the right pair of the protocol (+0.0698 rad on the right leg) with the bias 0.0098
+  const double o = 0.0698, b = 0.0098;
+  s.tilt = {Eigen::Vector2d(b, 0.0), Eigen::Vector2d(o + b, 0.0)};
+  c = SoleTiltCorrection(s, db, max_tilt);
+  const double mean_out = 0.5 * o + b - db;  // beyond the deadband
+  EXPECT_NEAR(c[0].x(), mean_out - 0.5 * o, 1e-15);
+  EXPECT_NEAR(c[1].x(), mean_out + 0.5 * o, 1e-15);
+  EXPECT_NEAR(c[1].x() - c[0].x(), o, 1e-15);  // the difference is kept whole
+  EXPECT_EQ(c[0].y(), 0.0);
+  // a negative mean: the deadband from the other side
+  s.tilt = {Eigen::Vector2d(-0.05, 0.0), Eigen::Vector2d(-0.01, 0.0)};
+  c = SoleTiltCorrection(s, db, max_tilt);
+  EXPECT_NEAR(c[0].x(), (-0.03 + db) - 0.02, 1e-15);
+  EXPECT_NEAR(c[1].x(), (-0.03 + db) + 0.02, 1e-15);
+  // deadband 0, negative or not finite: the estimates themselves
+  s.tilt = {Eigen::Vector2d(0.0349, 0.01), Eigen::Vector2d(0.0177, -0.01)};
+  for (double none : {0.0, -0.01, static_cast<double>(NAN)}) {
+    c = SoleTiltCorrection(s, none, max_tilt);
+    EXPECT_EQ(c[0], s.tilt[0]);
+    EXPECT_EQ(c[1], s.tilt[1]);
+  }
+  // clamped: a difference of 0.16 rad puts each leg 0.08 from the mean
+  s.tilt = {Eigen::Vector2d(0.08, 0.0), Eigen::Vector2d(-0.08, 0.0)};
+  c = SoleTiltCorrection(s, db, max_tilt);
+  EXPECT_DOUBLE_EQ(c[0].x(), max_tilt);
+  EXPECT_DOUBLE_EQ(c[1].x(), -max_tilt);
+}
+
+// The flat-sole gate: flat while each edge carries at least the share (the limits included), not
+// flat on an edge or without valid FSRs; no gate (share <= 0) is always flat.
+GTEST_TEST(SlowLoopTest, SoleIsFlatWhileBothEdgesCarryTheirShare) {
+  EXPECT_TRUE(SoleIsFlat(SoleLoad{0.5, 0.5, true}, 0.1));
+  EXPECT_TRUE(SoleIsFlat(SoleLoad{0.1, 0.5, true}, 0.1));
+  EXPECT_TRUE(SoleIsFlat(SoleLoad{0.9, 0.5, true}, 0.1));
+  EXPECT_FALSE(SoleIsFlat(SoleLoad{0.09, 0.5, true}, 0.1));
+  EXPECT_FALSE(SoleIsFlat(SoleLoad{0.91, 0.5, true}, 0.1));
+  EXPECT_FALSE(SoleIsFlat(SoleLoad{0.5, 0.5, false}, 0.1));
+  EXPECT_TRUE(SoleIsFlat(SoleLoad{0.0, 0.5, false}, 0.0));
+  EXPECT_TRUE(SoleIsFlat(SoleLoadShares(1.0, 1.0, 1.0, 1.0), 0.45));
+  EXPECT_FALSE(SoleIsFlat(SoleLoadShares(0.0, 2.0, 0.0, 2.0), 0.1));  // on its right edge
+}
+
 }  // namespace
 }  // namespace lipmwalk::observer
