@@ -111,10 +111,13 @@ observer:                        # paper section 3: CoM observer and pendulum co
   min_lateral_tracking: 0.7      # [-] that slope (above 2 minus it the duration shrinks back)
   max_rhythm_change: 0.2         # [-] the phase duration at most (1 + this) times pendulum.single_support_duration
   step_ratio_planned: true       # beyond the paper (issue 12, slow loop): the step ratio's sample is the measured step over the planner's planned one (the corrections' persistent shortening compensated with the servo lag; false = over the commanded step)
-  sole_tilt_time_constant: 0.0   # [s] beyond the paper (issue 12, slow loop; off): each leg's support-sole tilt (0 on a flat floor), measured in mid single support from the joint angles and the torso's tilt, low-passed with this time constant and added to that leg's ankle targets (encoder offsets on the leg's roll joints; doc/balance.md "The sole tilt (fwd13)"; config/ablations/sole_tilt.yaml turns it on; 0 = off)
+  sole_tilt_time_constant: 0.0   # [s] beyond the paper (issue 12, slow loop; off): each leg's support-sole tilt (0 on a flat floor), measured in mid single support (a flat sole only, no turning step) and standing from the joint angles and the torso's tilt, low-passed with this time constant and added to that leg's ankle targets (encoder offsets on the leg's roll joints; doc/balance.md "The sole tilt (fwd13)" and "(tilt14)"; config/ablations/sole_tilt_tilt14.yaml turns it on with 0.5 s; 0 = off)
   max_sole_tilt: 0.07            # [rad] saturation of each leg's sole tilt estimate per axis
-  sole_tilt_edge_share: 0.03     # [-] the FSR veto: no update that rolls the support foot further onto the edge (toe, heel) carrying more than 1 - this of its load (0 = no veto, the FSRs not read)
+  sole_tilt_edge_share: 0.0      # [-] the FSR veto: no update that rolls the support foot further onto the edge (toe, heel) carrying more than 1 - this of its load (0 = no veto, the default since tilt14: the flat-sole gate instead)
   sole_tilt_pitch: false         # [-] the pitch axis too (false = the roll alone; measured worse, doc/balance.md)
+  sole_tilt_common_deadband: 0.02 # [rad] the correction leaves out the legs' common sole tilt up to this (the torso angle's bias, which enters both legs' measurement alike): each leg takes half the legs' difference and their mean beyond this (tilt14; 0 = each leg's estimate whole)
+  sole_tilt_standing: true       # [-] the sole tilt learnt standing too, both feet loaded, no veto (tilt14; false = walking alone)
+  sole_tilt_flat_share: 0.1      # [-] a walking sample only while each edge (left, right) of the support foot carries at least this share of its FSR load (tilt14; 0 = no gate)
 
 reaction:                        # beyond the paper: the fast loop against pushes (doc/engine.md "The fast loop"); part of the closed loop (off with observer.enabled false)
   step: false                    # off by default (the weak_knees profile falls walking backward-left with it, doc/balance.md); the capture step: the running swing's landing point follows the measured capture point's deviation, the support change re-timed for it

@@ -281,9 +281,9 @@ struct ObserverParams {
   /// constant (in seconds of mid single support) of each leg's support-sole tilt (roll, pitch),
   /// measured from the joint angles and the torso's tilt, which is 0 on a flat floor; the leg's
   /// ankle targets take the estimate, so that an encoder offset on the leg's roll or pitch joints
-  /// (their sum) no longer tilts the body in that leg's support; 0 = off; 0.5 s since tilt14 (on
-  /// by default: doc/balance.md "(tilt14)") [s].
-  double sole_tilt_time_constant = 0.5;
+  /// (their sum) no longer tilts the body in that leg's support; 0 = off (tilt14's variant with
+  /// 0.5 s: config/ablations/sole_tilt_tilt14.yaml; doc/balance.md "(tilt14)") [s].
+  double sole_tilt_time_constant = 0.0;
   /// Saturation of each leg's sole tilt estimate per axis [rad].
   double max_sole_tilt = 0.07;
   /// The sole tilt's FSR veto: an update that would roll the support foot further onto the edge

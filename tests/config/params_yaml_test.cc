@@ -94,11 +94,17 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
   EXPECT_EQ(LoadParams({DefaultFile()}).body_motion.max_torso_roll_rate, 0.0);  // off
   EXPECT_EQ(LoadParams({DefaultFile(), a + "torso_roll_rate.yaml"}).body_motion.max_torso_roll_rate,
             1.0);
-  EXPECT_EQ(LoadParams({DefaultFile()}).observer.sole_tilt_time_constant, 0.0);
-  EXPECT_GT(LoadParams({DefaultFile(), a + "sole_tilt.yaml"}).observer.sole_tilt_time_constant,
+  EXPECT_EQ(LoadParams({DefaultFile()}).observer.sole_tilt_time_constant, 0.0);  // off
+  EXPECT_EQ(
+      LoadParams({DefaultFile(), a + "sole_tilt_tilt14.yaml"}).observer.sole_tilt_time_constant,
+      0.5);
+  EXPECT_GT(LoadParams({DefaultFile(), a + "sole_tilt.yaml"}).observer.sole_tilt_edge_share, 0.0);
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "sole_tilt.yaml"}).observer.sole_tilt_common_deadband,
             0.0);
   EXPECT_EQ(LoadParams({DefaultFile(), a + "sole_tilt_no_veto.yaml"}).observer.sole_tilt_edge_share,
             0.0);
+  EXPECT_FALSE(
+      LoadParams({DefaultFile(), a + "sole_tilt_no_veto.yaml"}).observer.sole_tilt_standing);
   for (const char* name :
        {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
         "push_gate_off", "push_gate_x_off", "push_damping", "no_lateral_rhythm",
