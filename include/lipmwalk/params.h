@@ -397,6 +397,18 @@ struct CaptureParams {
   /// turn rate exceeds this [rad/s] (turning on the spot, the turn's own x deviation started them;
   /// braced, the robot did not turn: doc/balance.md "The backward brace").
   double max_turn_rate = 0.1;
+  /// The forward brace (brace14; capture_step.h BraceWanted): the backward brace mirrored, while
+  /// e_x is more than this ahead on the spot the swing foot comes down (hold_time,
+  /// hold_lift_scale as the backward brace) [m]; 0 = off.
+  double hold_forward_threshold = 0.0;
+  /// The early start (brace14; capture_step.h BraceWanted): a brace (backward, or forward where
+  /// hold_forward_threshold is on) starts too when the gyro's torso pitch rate passes this in its
+  /// direction (negative: tipping backward) while e_x is at least hold_rate_deviation on the same
+  /// side [rad/s]; 0 = off. The torso pitch rate leads the CoM deviation by 40-60 ms after a
+  /// push; plain on-the-spot walks reach 0.84 rad/s on random:4 (doc/balance.md "(brace14)").
+  double hold_rate_threshold = 0.0;
+  /// The deviation e_x the rate start needs on the same side too [m] (0: e_x of that sign).
+  double hold_rate_deviation = 0.0;
 };
 
 struct StiffnessParams {
@@ -622,6 +634,9 @@ void VisitParams(P& p, Visitor&& visit) {
   visit("capture.hold_lift_scale", ca.hold_lift_scale, ParamRange{0.0, 1.0}, "-");
   visit("capture.hold_keeps_correction", ca.hold_keeps_correction, ParamRange{0, 1}, "-");
   visit("capture.max_turn_rate", ca.max_turn_rate, ParamRange{0.0, 5.0}, "rad/s");
+  visit("capture.hold_forward_threshold", ca.hold_forward_threshold, ParamRange{0.0, 0.2}, "m");
+  visit("capture.hold_rate_threshold", ca.hold_rate_threshold, ParamRange{0.0, 10.0}, "rad/s");
+  visit("capture.hold_rate_deviation", ca.hold_rate_deviation, ParamRange{0.0, 0.2}, "m");
 }
 
 /// The first problem found in a parameter set.

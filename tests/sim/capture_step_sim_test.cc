@@ -184,5 +184,85 @@ GTEST_TEST(CaptureStepSimTest, TheBraceDoesNotStartWhileTurningOnTheSpot) {
   EXPECT_LT(ungated, 0.5);    // the defect the gate removes
 }
 
+// The forward brace and the start from the gyro's torso pitch rate (brace14: capture.
+// hold_forward_threshold, hold_rate_threshold; capture_step.h BraceWanted; doc/balance.md
+// "(brace14)"). Nominal robot, seed 1, the default physics step (4 ms), stepping on the spot, a
+// 0.1 s push at 5 s. Scanned in steps of 0.0625 N s (measured on this branch):
+//   - towards +x at phase 0.8 of a left support phase, 2.125-2.625 N s: the closed loop of main
+//     6fa5482 (no forward brace) holds up to 2.1875 and falls from 2.25 on; the open loop holds
+//     2.125 and 2.25 and falls from 2.3125 on; the forward brace at 10 mm alone holds up to 2.375
+//     and falls from 2.4375 on; the forward brace with the rate start at 1.0 rad/s holds every
+//     push of the scan (up to 2.625); the rate start alone (no forward brace) is main's.
+//     2.3125 N s: main falls, the forward brace holds; 2.5: only both hold.
+//   - towards −x at phase 0.5 of a right support phase, 1.6875-1.9375 N s: main's backward brace
+//     (15 mm) holds up to 1.75 and falls from 1.8125 on; with the rate start (1.0 rad/s) it holds
+//     up to 1.875 and falls at 1.9375; the open loop falls from 1.6875 on. 1.8125 N s lies between.
+// On main 6fa5482 the keys do not exist: the scenarios are refused and the tests fail.
+RunResult RunBracePush(const std::string& loop_and_params, double impulse_x,
+                       const std::string& support, double phase, const TempDir& dir) {
+  const fs::path file = dir.path / "s.yaml";
+  std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
+                      << loop_and_params
+                      << "commands:\n  - {t: 0, mode: stand}\n"
+                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
+                         "pushes:\n  - {t: 5, impulse_Ns: ["
+                      << impulse_x << ", 0, 0], duration_s: 0.1, at_support: " << support
+                      << ", at_phase: " << phase << "}\n";
+  RunOptions o;
+  o.out_dir = (dir.path / "out").string();
+  return RunScenario(LoadScenario(file.string()), o);
+}
+
+constexpr const char* kNoBraceForward =
+    "closed_loop: true\nparams: {capture: {hold_forward_threshold: 0, hold_rate_threshold: 0}}\n";
+constexpr const char* kForwardBrace =
+    "closed_loop: true\nparams: {capture: {hold_forward_threshold: 0.01, hold_rate_threshold: "
+    "0}}\n";
+constexpr const char* kForwardBraceEarly =
+    "closed_loop: true\n"
+    "params: {capture: {hold_forward_threshold: 0.01, hold_rate_threshold: 1.0}}\n";
+
+GTEST_TEST(CaptureStepSimTest, ForwardBraceHoldsAForwardPushTheClosedLoopLosesWithoutIt) {
+  const TempDir d_off("fwd_off"), d_on("fwd_on"), d_open("fwd_open");
+  const double impulse = 2.3125;
+  EXPECT_TRUE(RunBracePush(kNoBraceForward, impulse, "left", 0.8, d_off).fell)
+      << "main's closed loop (no forward brace) should not hold 2.3125 N s forward";
+  EXPECT_TRUE(RunBracePush("closed_loop: false\n", impulse, "left", 0.8, d_open).fell)
+      << "the open loop should not hold 2.3125 N s forward";
+  EXPECT_FALSE(RunBracePush(kForwardBrace, impulse, "left", 0.8, d_on).fell)
+      << "the forward brace should hold 2.3125 N s";
+}
+
+GTEST_TEST(CaptureStepSimTest, ThePitchRateStartsTheForwardBraceEarlyEnoughForALargerPush) {
+  const TempDir d_late("early_off"), d_early("early_on"), d_rate("rate_only");
+  const double impulse = 2.5;
+  EXPECT_TRUE(RunBracePush(kForwardBrace, impulse, "left", 0.8, d_late).fell)
+      << "the forward brace from the deviation alone should not hold 2.5 N s";
+  EXPECT_TRUE(
+      RunBracePush("closed_loop: true\n"
+                   "params: {capture: {hold_forward_threshold: 0, hold_rate_threshold: 1.0}}\n",
+                   impulse, "left", 0.8, d_rate)
+          .fell)
+      << "the rate start without the forward brace starts nothing forward";
+  EXPECT_FALSE(RunBracePush(kForwardBraceEarly, impulse, "left", 0.8, d_early).fell)
+      << "the forward brace started from the pitch rate should hold 2.5 N s";
+}
+
+GTEST_TEST(CaptureStepSimTest, ThePitchRateStartsTheBackwardBraceEarlyEnoughForALargerPush) {
+  const TempDir d_late("bwd_late"), d_early("bwd_early");
+  const double impulse = -1.8125;
+  EXPECT_TRUE(RunBracePush("closed_loop: true\n"
+                           "params: {capture: {hold_threshold: 0.015, hold_rate_threshold: 0}}\n",
+                           impulse, "right", 0.5, d_late)
+                  .fell)
+      << "main's backward brace (15 mm) should not hold 1.8125 N s";
+  EXPECT_FALSE(
+      RunBracePush("closed_loop: true\n"
+                   "params: {capture: {hold_threshold: 0.015, hold_rate_threshold: 1.0}}\n",
+                   impulse, "right", 0.5, d_early)
+          .fell)
+      << "the backward brace started from the pitch rate should hold 1.8125 N s";
+}
+
 }  // namespace
 }  // namespace lipmwalk::sim

@@ -145,10 +145,41 @@ bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_sp
     *state = BackwardBraceState{};
     return false;
   }
+  CaptureParams backward = params;  // the backward brace alone: no forward brace, no rate start
+  backward.hold_forward_threshold = 0.0;
+  backward.hold_rate_threshold = 0.0;
+  return UpdateBrace(backward, e_x, 0.0, on_the_spot, valid, dt, state);
+}
+
+int BraceWanted(const CaptureParams& params, double e_x, double pitch_rate) noexcept {
+  if (!std::isfinite(e_x)) return 0;
+  // written so that NaN fails every comparison
+  const bool rate_on = params.hold_rate_threshold > 0.0;
+  if (params.hold_threshold > 0.0) {
+    if (e_x < -params.hold_threshold) return -1;
+    if (rate_on && pitch_rate < -params.hold_rate_threshold && e_x <= -params.hold_rate_deviation) {
+      return -1;
+    }
+  }
+  if (params.hold_forward_threshold > 0.0) {
+    if (e_x > params.hold_forward_threshold) return 1;
+    if (rate_on && pitch_rate > params.hold_rate_threshold && e_x >= params.hold_rate_deviation) {
+      return 1;
+    }
+  }
+  return 0;
+}
+
+bool UpdateBrace(const CaptureParams& params, double e_x, double pitch_rate, bool on_the_spot,
+                 bool valid, double dt, BackwardBraceState* state) noexcept {
+  if (!(params.hold_threshold > 0.0) && !(params.hold_forward_threshold > 0.0)) {
+    *state = BackwardBraceState{};
+    return false;
+  }
   const double step = std::isfinite(dt) ? std::max(0.0, dt) : 0.0;
   if (!on_the_spot) {
     state->hold_s = 0.0;  // a walk or a turn asked: let go at once
-  } else if (valid && std::isfinite(e_x) && e_x < -params.hold_threshold) {
+  } else if (valid && BraceWanted(params, e_x, pitch_rate) != 0) {
     state->hold_s = std::max(params.hold_time, step);
   } else {
     state->hold_s = std::max(0.0, state->hold_s - step);

@@ -141,6 +141,22 @@ constexpr double kBraceFadeTime = 0.06;
 bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_spot, bool valid,
                          double dt, BackwardBraceState* state) noexcept;
 
+/// Which brace this cycle's signals start (brace14; doc/balance.md "(brace14)"): −1 the backward
+/// brace (capture.hold_threshold > 0 and e_x < −hold_threshold, or hold_rate_threshold > 0,
+/// pitch_rate < −hold_rate_threshold and e_x <= −hold_rate_deviation), +1 the forward brace (the
+/// same mirrored, with capture.hold_forward_threshold > 0 in place of hold_threshold), 0 none.
+/// e_x [m]: measured minus expected minus bias (x of Q); pitch_rate [rad/s]: the gyro's torso
+/// pitch rate (positive tipping forward; NaN where the IMU is not valid: no rate start).
+/// Non-finite e_x: 0.
+int BraceWanted(const CaptureParams& params, double e_x, double pitch_rate) noexcept;
+
+/// One cycle of the brace, backward and forward (brace14): UpdateBackwardBrace with the start
+/// from BraceWanted (e_x and the torso pitch rate). Off (both hold_threshold and
+/// hold_forward_threshold <= 0): never, the state back to {0, 1}. With hold_forward_threshold
+/// and hold_rate_threshold 0 it is UpdateBackwardBrace, cycle for cycle.
+bool UpdateBrace(const CaptureParams& params, double e_x, double pitch_rate, bool on_the_spot,
+                 bool valid, double dt, BackwardBraceState* state) noexcept;
+
 /// The swing of `feet` with its lift (the planned step_height and a swing correction's extra
 /// lift) times lift_scale (BackwardBraceState::lift_scale, clamped to [0, 1]); the path in x, y
 /// and the yaw are unchanged. Lift scale 0: the swing foot stays on the ground.

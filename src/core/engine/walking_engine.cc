@@ -931,13 +931,17 @@ struct WalkingEngine::Impl {
   // cycle's deviation (as PushGateHolds): true while it holds (the paper's correction then holds
   // too unless capture.hold_keeps_correction); the swing lift's share for CommandWalk. Writes
   // brace.
-  bool BraceHolds() {
+  // The forward brace and the start from the gyro's torso pitch rate (brace14:
+  // capture.hold_forward_threshold, hold_rate_threshold; UpdateBrace) take this cycle's gyro.
+  bool BraceHolds(const Sensed& sensed) {
     const bool spot = engine::BraceOnTheSpot(
         params.capture, request.mode == WalkRequest::Mode::kSpeed, planner.speed, AskedSpeed());
     const bool valid = params.observer.enabled && reaction.have_last && queue.count > 0 &&
                        queue.slot[0].pendulum.type == PhaseType::kWalk;
-    return engine::UpdateBackwardBrace(params.capture, reaction.e.x(), spot, valid,
-                                       params.cycle_time, &brace);
+    const double pitch_rate = sensed.sensors.imu_valid ? sensed.sensors.gyroscope[1]
+                                                       : std::numeric_limits<double>::quiet_NaN();
+    return engine::UpdateBrace(params.capture, reaction.e.x(), pitch_rate, spot, valid,
+                               params.cycle_time, &brace);
   }
 
   // 4. Plan: once the commanded time passes the in-sync phase's support change, slot 1 is being
@@ -1279,7 +1283,7 @@ struct WalkingEngine::Impl {
     TakeRequest();
     // 2. observe, 3. correct
     const bool push_hold = PushGateHolds();
-    const bool brace_holds = BraceHolds();
+    const bool brace_holds = BraceHolds(sensed);
     AdvancePhase(sensed, push_hold);
     const Observation obs = Observe(sensed, push_hold, &out.debug);
     if (obs.correct) {

@@ -300,6 +300,106 @@ GTEST_TEST(CaptureStepTest, BackwardBraceFadesTheLiftShareDownAndBack) {
   EXPECT_NEAR(s.lift_scale, 1.0, kExact);
 }
 
+// Which brace starts (BraceWanted, brace14): backward beyond hold_threshold behind, forward
+// beyond hold_forward_threshold ahead, each also from the gyro's torso pitch rate beyond
+// hold_rate_threshold towards its side with e_x at least hold_rate_deviation on that side; a
+// direction that is off never starts, from either signal; NaN fails every start.
+GTEST_TEST(CaptureStepTest, BraceWantedMirrorsTheBackwardBraceAndStartsEarlyFromThePitchRate) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CaptureParams p;
+  p.hold_threshold = 0.015;
+  p.hold_forward_threshold = 0.0;
+  p.hold_rate_threshold = 0.0;
+  p.hold_rate_deviation = 0.0;
+  // the backward brace alone: main's start
+  EXPECT_EQ(BraceWanted(p, -0.016, 0.0), -1);
+  EXPECT_EQ(BraceWanted(p, -0.014, -5.0), 0);  // the rate start off
+  EXPECT_EQ(BraceWanted(p, 0.05, 5.0), 0);     // the forward brace off
+  // the forward brace: mirrored
+  p.hold_forward_threshold = 0.01;
+  EXPECT_EQ(BraceWanted(p, 0.011, 0.0), 1);
+  EXPECT_EQ(BraceWanted(p, 0.009, 0.0), 0);
+  EXPECT_EQ(BraceWanted(p, -0.014, 0.0), 0);
+  // the rate start: the pitch rate beyond the threshold towards the side, e_x of that sign
+  p.hold_rate_threshold = 1.0;
+  EXPECT_EQ(BraceWanted(p, -0.001, -1.01), -1);
+  EXPECT_EQ(BraceWanted(p, -0.001, -0.99), 0);  // not beyond
+  EXPECT_EQ(BraceWanted(p, 0.001, -1.5), 0);    // e_x on the other side
+  EXPECT_EQ(BraceWanted(p, 0.001, 1.01), 1);
+  EXPECT_EQ(BraceWanted(p, -0.001, 1.5), 0);
+  EXPECT_EQ(BraceWanted(p, 0.0, 1.5), 1);  // e_x = 0 >= hold_rate_deviation 0
+  // ... and at least hold_rate_deviation on that side
+  p.hold_rate_deviation = 0.006;
+  EXPECT_EQ(BraceWanted(p, 0.005, 1.5), 0);
+  EXPECT_EQ(BraceWanted(p, 0.006, 1.5), 1);
+  EXPECT_EQ(BraceWanted(p, -0.005, -1.5), 0);
+  EXPECT_EQ(BraceWanted(p, -0.006, -1.5), -1);
+  // a direction that is off starts from neither signal
+  p.hold_forward_threshold = 0.0;
+  EXPECT_EQ(BraceWanted(p, 0.05, 3.0), 0);
+  EXPECT_EQ(BraceWanted(p, -0.01, -3.0), -1);
+  p.hold_forward_threshold = 0.01;
+  p.hold_threshold = 0.0;
+  EXPECT_EQ(BraceWanted(p, -0.05, -3.0), 0);
+  EXPECT_EQ(BraceWanted(p, 0.05, 0.0), 1);
+  // NaN: no start from it (the IMU invalid: the deviation still starts)
+  p.hold_threshold = 0.015;
+  EXPECT_EQ(BraceWanted(p, nan, 3.0), 0);
+  EXPECT_EQ(BraceWanted(p, -0.01, nan), 0);
+  EXPECT_EQ(BraceWanted(p, -0.02, nan), -1);
+  EXPECT_EQ(BraceWanted(p, 0.02, nan), 1);
+}
+
+// UpdateBrace: the hold of UpdateBackwardBrace with BraceWanted's start, in either direction;
+// off only when both directions are off; with the forward brace and the rate start off it is
+// UpdateBackwardBrace cycle for cycle.
+GTEST_TEST(CaptureStepTest, UpdateBraceHoldsForEitherDirectionAndIsTheBackwardBraceWhenTheyAreOff) {
+  CaptureParams p;
+  p.hold_threshold = 0.015;
+  p.hold_forward_threshold = 0.01;
+  p.hold_rate_threshold = 1.0;
+  p.hold_rate_deviation = 0.0;
+  p.hold_time = 0.06;
+  p.hold_lift_scale = 0.0;
+  const double dt = 0.012;
+  BackwardBraceState s;
+  EXPECT_FALSE(UpdateBrace(p, 0.005, 0.5, true, true, dt, &s));
+  EXPECT_TRUE(UpdateBrace(p, 0.005, 1.2, true, true, dt, &s));  // forward, from the rate
+  EXPECT_NEAR(s.hold_s, 0.06, kExact);
+  EXPECT_NEAR(s.lift_scale, 1.0 - dt / kBraceFadeTime, kExact);
+  EXPECT_TRUE(UpdateBrace(p, 0.0, 0.0, true, true, dt, &s));  // runs down
+  EXPECT_NEAR(s.hold_s, 0.06 - dt, kExact);
+  EXPECT_TRUE(UpdateBrace(p, 0.02, 0.0, true, true, dt, &s));  // forward, from e_x: restarts
+  EXPECT_NEAR(s.hold_s, 0.06, kExact);
+  EXPECT_FALSE(UpdateBrace(p, 0.02, 2.0, false, true, dt, &s));  // not on the spot: let go
+  EXPECT_EQ(s.hold_s, 0.0);
+  EXPECT_FALSE(UpdateBrace(p, 0.02, 2.0, true, false, dt, &s));  // invalid: no start
+  // only the forward brace on: still a brace
+  p.hold_threshold = 0.0;
+  EXPECT_TRUE(UpdateBrace(p, 0.02, 0.0, true, true, dt, &s));
+  // both off: never, the state cleared
+  p.hold_forward_threshold = 0.0;
+  EXPECT_FALSE(UpdateBrace(p, 0.02, 2.0, true, true, dt, &s));
+  EXPECT_EQ(s.hold_s, 0.0);
+  EXPECT_EQ(s.lift_scale, 1.0);
+  // the forward brace and the rate start off: UpdateBackwardBrace, cycle for cycle
+  p.hold_threshold = 0.015;
+  p.hold_rate_threshold = 0.0;
+  BackwardBraceState a, b;
+  const double e[] = {0.0, -0.02, -0.01, 0.03, -0.016, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  for (double x : e) {
+    EXPECT_EQ(UpdateBrace(p, x, -3.0, true, true, dt, &a),
+              UpdateBackwardBrace(p, x, true, true, dt, &b));
+    EXPECT_EQ(a.hold_s, b.hold_s);
+    EXPECT_EQ(a.lift_scale, b.lift_scale);
+  }
+  // UpdateBackwardBrace ignores the forward brace and the rate start
+  p.hold_forward_threshold = 0.01;
+  p.hold_rate_threshold = 1.0;
+  BackwardBraceState c;
+  EXPECT_FALSE(UpdateBackwardBrace(p, 0.05, true, true, dt, &c));
+}
+
 // The braced swing foot: its height is lift_scale times the planned one over the whole swing (the
 // lift profile is linear in the height, swing_trajectory.h), its x, y and yaw are the plan's; the
 // extra lift of a swing correction scales alike; scale 0 keeps the foot on the ground.
