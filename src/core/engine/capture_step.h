@@ -50,6 +50,13 @@
 // CoM is pushed behind, the swing foot comes down (its lift faded to capture.hold_lift_scale) so
 // that both ankles take the push, for capture.hold_time after the deviation is back.
 //
+// The forward brace and the start from the torso pitch rate (BraceWanted, UpdateBrace;
+// capture.hold_forward_threshold, hold_rate_threshold, hold_rate_deviation; off by default,
+// config/ablations/brace14.yaml; doc/balance.md "(brace14)"): the forward fall on the spot is the
+// same tip-over in single support, mirrored, and the gyro's pitch rate passes 1 rad/s about 40 ms
+// before the deviation passes 15 mm. Off because in a 10 min soak game random:4's pitch rate
+// passed 1 rad/s at a late landing without a push and the game departed from main's.
+//
 // Allocation-free, noexcept, no I/O; knows nothing of the simulated robot. Closed loop only
 // (the open loop does not observe the push).
 #pragma once
