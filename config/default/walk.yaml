@@ -188,10 +188,10 @@ capture:                         # beyond the paper (issue 12): the capture step
   move_share: 0.5                # [-] the faster swing: the moved foot reaches its landing point's x, y within this share of the swing left, then comes down (1: at the swing's end)
   max_speed: 0.03                # [m/s] no capture step starts while the requested or the planned walking speed (x or y) exceeds this (at half speed it cost more than it gained)
   hold_threshold: 0.015          # [m] the backward brace (capture_step.h UpdateBackwardBrace; doc/balance.md "The backward brace"): while the measured CoM deviation is this far behind on the spot (max_speed), and hold_time after, the swing foot comes down (hold_lift_scale) so that both ankles take the push; 0 = off
-  hold_time: 1.0                 # [s] how long the brace holds after the deviation is back
+  hold_time: 0.5                 # [s] how long the brace holds after the deviation is back (0.5 since the forward brace is on; 1 s let random:1's rocking grow after a small forward push)
   hold_lift_scale: 0.0           # [-] the swing lift while the brace holds, a share of the planned lift (0: the swing foot down, both ankles take the push; 1: the lift unchanged); fades within 0.06 s
   hold_keeps_correction: true    # the paper's correction keeps running while the brace holds (false: it holds too; then the lateral rocking after a push grew unchecked on worn and random:1)
   max_turn_rate: 0.1             # [rad/s] neither the capture step nor the brace starts while the requested or the planned turn rate exceeds this (a turn's own x deviation started them; braced, the robot did not turn)
-  hold_forward_threshold: 0.0    # [m] the forward brace (brace14): the backward brace mirrored, while the measured CoM deviation is this far ahead on the spot the swing foot comes down; 0 = off
+  hold_forward_threshold: 0.01   # [m] the forward brace (brace14; on): the backward brace mirrored, while the measured CoM deviation is this far ahead on the spot the swing foot comes down; 0 = off
   hold_rate_threshold: 0.0       # [rad/s] the early start (brace14): a brace that is on starts too when the gyro's torso pitch rate passes this towards its side while the deviation is at least hold_rate_deviation on that side; 0 = off
   hold_rate_deviation: 0.0       # [m] the deviation the early start needs on the same side (0: of that sign)

@@ -417,7 +417,10 @@ struct CaptureParams {
   /// the imperfect robots really lift their feet where the open loop shuffles on both, and a
   /// backward push then tips them over one heel (doc/balance.md).
   double hold_threshold = 0.015;
-  double hold_time = 1.0;  ///< how long the brace holds after the deviation is back [s]
+  /// How long the brace holds after the deviation is back [s]. 0.5 s since the forward brace is
+  /// on (with 1 s random:1's lateral rocking grew after a small forward push; the population's
+  /// backward figures are the same at 0.5 and 1 s, doc/balance.md "(brace14)").
+  double hold_time = 0.5;
   /// The swing foot's lift while the brace holds, a share of the planned lift (0: down, both
   /// feet on the ground; 1: the lift unchanged, only the correction held) [-]; the share fades
   /// there and back within kBraceFadeTime (capture_step.h).
@@ -431,8 +434,9 @@ struct CaptureParams {
   double max_turn_rate = 0.1;
   /// The forward brace (brace14; capture_step.h BraceWanted): the backward brace mirrored, while
   /// e_x is more than this ahead on the spot the swing foot comes down (hold_time,
-  /// hold_lift_scale as the backward brace) [m]; 0 = off.
-  double hold_forward_threshold = 0.0;
+  /// hold_lift_scale as the backward brace) [m]; 0 = off. On by default (population forward push
+  /// on the spot 2.00 -> 2.375 N s; doc/balance.md "The forward brace over the population").
+  double hold_forward_threshold = 0.01;
   /// The early start (brace14; capture_step.h BraceWanted): a brace (backward, or forward where
   /// hold_forward_threshold is on) starts too when the gyro's torso pitch rate passes this in its
   /// direction (negative: tipping backward) while e_x is at least hold_rate_deviation on the same

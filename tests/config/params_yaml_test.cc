@@ -108,6 +108,13 @@ GTEST_TEST(ParamsYamlTest, ShippedOverlaysLoad) {
             0.0);
   EXPECT_FALSE(
       LoadParams({DefaultFile(), a + "sole_tilt_no_veto.yaml"}).observer.sole_tilt_standing);
+  EXPECT_EQ(LoadParams({DefaultFile()}).capture.hold_forward_threshold, 0.01);  // on
+  EXPECT_EQ(
+      LoadParams({DefaultFile(), a + "forward_brace_off.yaml"}).capture.hold_forward_threshold,
+      0.0);
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "forward_brace_off.yaml"}).capture.hold_time, 1.0);
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "backward_brace_off.yaml"}).capture.hold_threshold, 0.0);
+  EXPECT_EQ(LoadParams({DefaultFile(), a + "brace14.yaml"}).capture.hold_rate_threshold, 1.0);
   for (const char* name :
        {"paper_only", "gyro_pitch_roll", "step_adjust", "bias", "strong_observer", "gyro_pitch",
         "push_gate_off", "push_gate_x_off", "push_damping", "no_lateral_rhythm",

@@ -231,6 +231,11 @@ GTEST_TEST(CaptureStepSimTest, ForwardBraceHoldsAForwardPushTheClosedLoopLosesWi
       << "the open loop should not hold 2.3125 N s forward";
   EXPECT_FALSE(RunBracePush(kForwardBrace, impulse, "left", 0.8, d_on).fell)
       << "the forward brace should hold 2.3125 N s";
+  // The default walk has the forward brace on (10 mm, hold 0.5 s): it holds the push that main
+  // 6fa5482's default closed loop (no forward brace, the first case) loses.
+  const TempDir d_default("fwd_default");
+  EXPECT_FALSE(RunBracePush("closed_loop: true\n", impulse, "left", 0.8, d_default).fell)
+      << "the default closed loop (forward brace on) should hold 2.3125 N s";
 }
 
 GTEST_TEST(CaptureStepSimTest, ThePitchRateStartsTheForwardBraceEarlyEnoughForALargerPush) {

@@ -138,8 +138,13 @@ RunResult RunForwardPush(const std::string& params_yaml, const TempDir& dir) {
 
 GTEST_TEST(PushReactionSimTest, PushGateForwardHoldsAForwardPushThe40mmGateLoses) {
   const TempDir dir_old("gate_x_40"), dir_default("gate_x_default");
-  const RunResult old = RunForwardPush("params: {reaction: {gate_threshold_x: 0.04}}\n", dir_old);
-  const RunResult now = RunForwardPush("", dir_default);  // the shipped defaults
+  // The forward brace (capture.hold_forward_threshold, on by default since it was measured)
+  // holds this push by itself: both cases switch it off so that the gate alone is compared.
+  const RunResult old = RunForwardPush(
+      "params: {reaction: {gate_threshold_x: 0.04}, capture: {hold_forward_threshold: 0}}\n",
+      dir_old);
+  const RunResult now = RunForwardPush("params: {capture: {hold_forward_threshold: 0}}\n",
+                                       dir_default);  // the shipped gate
   EXPECT_TRUE(old.fell) << "with the 40 mm gate forward " << kGateXImpulseNs << " N s should fall";
   EXPECT_FALSE(now.fell) << "with the default gate " << kGateXImpulseNs << " N s should be held";
 }
