@@ -100,18 +100,26 @@ GTEST_TEST(CaptureStepSimTest, CaptureStepHoldsABackwardPushTheClosedLoopWithout
 // (with the correction held too: up to 1.8125). 1.6875 N s lies between. On main the key
 // capture.hold_threshold does not exist: the scenario is refused and the test fails. The runs
 // without the brace switch it off (it is on by default).
-RunResult RunBackwardPush(const std::string& loop_and_params, const TempDir& dir,
-                          double* min_pitch) {
+// A 0.1 s push towards x at 5 s while the nominal robot steps on the spot (seed 1), at the phase
+// of the support leg given; RunBackwardPush is this scenario backward, brace14's tests below.
+RunResult RunBracePush(const std::string& loop_and_params, double impulse_x,
+                       const std::string& support, double phase, const TempDir& dir) {
   const fs::path file = dir.path / "s.yaml";
   std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
                       << loop_and_params
                       << "commands:\n  - {t: 0, mode: stand}\n"
                          "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
-                         "pushes:\n  - {t: 5, impulse_Ns: [-1.6875, 0, 0], duration_s: 0.1, "
-                         "at_support: left, at_phase: 0.5}\n";
+                         "pushes:\n  - {t: 5, impulse_Ns: ["
+                      << impulse_x << ", 0, 0], duration_s: 0.1, at_support: " << support
+                      << ", at_phase: " << phase << "}\n";
   RunOptions o;
   o.out_dir = (dir.path / "out").string();
-  const RunResult result = RunScenario(LoadScenario(file.string()), o);
+  return RunScenario(LoadScenario(file.string()), o);
+}
+
+RunResult RunBackwardPush(const std::string& loop_and_params, const TempDir& dir,
+                          double* min_pitch) {
+  const RunResult result = RunBracePush(loop_and_params, -1.6875, "left", 0.5, dir);
   const Log log(dir.path / "out" / "log.csv");
   const std::vector<double> t = log.Column("time");
   const std::vector<double> pitch = log.Column("gt_pitch");
@@ -198,21 +206,6 @@ GTEST_TEST(CaptureStepSimTest, TheBraceDoesNotStartWhileTurningOnTheSpot) {
 //     (15 mm) holds up to 1.75 and falls from 1.8125 on; with the rate start (1.0 rad/s) it holds
 //     up to 1.875 and falls at 1.9375; the open loop falls from 1.6875 on. 1.8125 N s lies between.
 // On main 6fa5482 the keys do not exist: the scenarios are refused and the tests fail.
-RunResult RunBracePush(const std::string& loop_and_params, double impulse_x,
-                       const std::string& support, double phase, const TempDir& dir) {
-  const fs::path file = dir.path / "s.yaml";
-  std::ofstream(file) << "robot: nao_v6\nduration_s: 8.5\nseed: 1\nnoise: default\n"
-                      << loop_and_params
-                      << "commands:\n  - {t: 0, mode: stand}\n"
-                         "  - {t: 1, mode: speed, vx: 0, vy: 0, vtheta: 0}\n"
-                         "pushes:\n  - {t: 5, impulse_Ns: ["
-                      << impulse_x << ", 0, 0], duration_s: 0.1, at_support: " << support
-                      << ", at_phase: " << phase << "}\n";
-  RunOptions o;
-  o.out_dir = (dir.path / "out").string();
-  return RunScenario(LoadScenario(file.string()), o);
-}
-
 constexpr const char* kNoBraceForward =
     "closed_loop: true\nparams: {capture: {hold_forward_threshold: 0, hold_rate_threshold: 0}}\n";
 constexpr const char* kForwardBrace =
