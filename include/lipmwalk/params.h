@@ -409,7 +409,7 @@ struct CaptureParams {
   /// No capture step starts while the requested or the planned walking speed (x or y) exceeds
   /// this [m/s]: at half speed it cost more than it gained (doc/balance.md "The capture step").
   double max_speed = 0.03;
-  /// The backward brace (engine/capture_step.h UpdateBackwardBrace; doc/balance.md "The backward
+  /// The backward brace (engine/capture_step.h UpdateBrace; doc/balance.md "The backward
   /// brace (push13)"): while the measured CoM deviation e_x (as threshold_x: measured minus
   /// expected minus bias) is more than this behind on the spot (max_speed), and for hold_time
   /// after it is back, the swing foot comes down (its lift times hold_lift_scale) so that both

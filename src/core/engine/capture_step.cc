@@ -139,18 +139,6 @@ bool BraceOnTheSpot(const CaptureParams& params, bool speed_request, const Pose2
   return speed_request && StepsOnTheSpot(params, planned, asked);
 }
 
-bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_spot, bool valid,
-                         double dt, BackwardBraceState* state) noexcept {
-  if (!(params.hold_threshold > 0.0)) {
-    *state = BackwardBraceState{};
-    return false;
-  }
-  CaptureParams backward = params;  // the backward brace alone: no forward brace, no rate start
-  backward.hold_forward_threshold = 0.0;
-  backward.hold_rate_threshold = 0.0;
-  return UpdateBrace(backward, e_x, 0.0, on_the_spot, valid, dt, state);
-}
-
 int BraceWanted(const CaptureParams& params, double e_x, double pitch_rate) noexcept {
   if (!std::isfinite(e_x)) return 0;
   // written so that NaN fails every comparison
@@ -171,9 +159,9 @@ int BraceWanted(const CaptureParams& params, double e_x, double pitch_rate) noex
 }
 
 bool UpdateBrace(const CaptureParams& params, double e_x, double pitch_rate, bool on_the_spot,
-                 bool valid, double dt, BackwardBraceState* state) noexcept {
+                 bool valid, double dt, BraceState* state) noexcept {
   if (!(params.hold_threshold > 0.0) && !(params.hold_forward_threshold > 0.0)) {
-    *state = BackwardBraceState{};
+    *state = BraceState{};
     return false;
   }
   const double step = std::isfinite(dt) ? std::max(0.0, dt) : 0.0;

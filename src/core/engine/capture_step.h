@@ -43,19 +43,17 @@
 // from the held correction, not from the landing point. Off by default; on the spot only
 // (capture.max_speed): walking, it cost up to 1 N s.
 //
-// The backward brace (UpdateBackwardBrace, BracedFeet; capture.hold_threshold, on by default at
-// 15 mm, on the spot for speed requests only, BraceOnTheSpot; doc/balance.md):
-// the paper's correction makes the imperfect robots lift their feet where the open loop shuffles
-// on both, and a backward push tips a robot in single support over one heel; while the measured
-// CoM is pushed behind, the swing foot comes down (its lift faded to capture.hold_lift_scale) so
-// that both ankles take the push, for capture.hold_time after the deviation is back.
-//
-// The forward brace and the start from the torso pitch rate (BraceWanted, UpdateBrace;
-// capture.hold_forward_threshold, hold_rate_threshold, hold_rate_deviation; off by default,
-// config/ablations/brace14.yaml; doc/balance.md "(brace14)"): the forward fall on the spot is the
-// same tip-over in single support, mirrored, and the gyro's pitch rate passes 1 rad/s about 40 ms
-// before the deviation passes 15 mm. Off because in a 10 min soak game random:4's pitch rate
-// passed 1 rad/s at a late landing without a push and the game departed from main's.
+// The braces on the spot (BraceWanted, UpdateBrace, BracedFeet; doc/balance.md): the paper's
+// correction makes the imperfect robots lift their feet where the open loop shuffles on both, and
+// a push tips a robot in single support over one heel (backward) or its toes (forward); while the
+// measured CoM is pushed behind (capture.hold_threshold, 15 mm) or ahead
+// (capture.hold_forward_threshold, 10 mm, brace14), on the spot for speed requests only
+// (BraceOnTheSpot), the swing foot comes down (its lift faded to capture.hold_lift_scale) so that
+// both ankles take the push, for capture.hold_time after the deviation is back. Both on by
+// default. The start from the gyro's torso pitch rate (capture.hold_rate_threshold,
+// hold_rate_deviation; off, config/ablations/brace14.yaml): the pitch rate passes 1 rad/s about
+// 40 ms before the deviation passes 15 mm, but in a 10 min soak game random:4's pitch rate passed
+// 1 rad/s at a late landing without a push and the game departed from main's.
 //
 // Allocation-free, noexcept, no I/O; knows nothing of the simulated robot. Closed loop only
 // (the open loop does not observe the push).
@@ -106,24 +104,24 @@ bool UpdateCaptureStep(const Params& params, double e_x, double xi_x, bool valid
 /// stays where the plan had it until the gait is back on its plan).
 bool CaptureStepHoldsCorrection(const CaptureStepState& state, int phase_id) noexcept;
 
-/// Whether the walk steps on the spot for the capture step and the backward brace: the planned
+/// Whether the walk steps on the spot for the capture step and the braces: the planned
 /// and the asked speed (m/s, m/s, rad/s) both within capture.max_speed in x and y and within
 /// capture.max_turn_rate in the turn (walking, they cost more than they gained; turning, the
 /// turn's own x deviation started them). Non-finite speeds: false.
 bool StepsOnTheSpot(const CaptureParams& params, const Pose2& planned, const Pose2& asked) noexcept;
 
-/// Whether the backward brace may hold: a speed request (`speed_request`) that steps on the spot
+/// Whether a brace may hold: a speed request (`speed_request`) that steps on the spot
 /// (StepsOnTheSpot). A target or a step list is never on the spot for it: walking off from rest
 /// or arriving, its planned speed is near zero too (StepsOnTheSpot takes the planned speed as the
 /// asked one there), and in the soak with pushes the brace counted that as on the spot and fell
 /// 26 times in 3.0 simulated hours against 9 without it (doc/balance.md "The backward brace over
-/// the population and in the soak"). When this is false UpdateBackwardBrace lets a running hold
-/// go at once (the lift fades back within kBraceFadeTime).
+/// the population and in the soak"). When this is false UpdateBrace lets a running hold go at
+/// once (the lift fades back within kBraceFadeTime).
 bool BraceOnTheSpot(const CaptureParams& params, bool speed_request, const Pose2& planned,
                     const Pose2& asked) noexcept;
 
-/// The backward brace's state (CaptureParams::hold_threshold).
-struct BackwardBraceState {
+/// The braces' state (CaptureParams::hold_threshold, hold_forward_threshold).
+struct BraceState {
   double hold_s = 0.0;      ///< how long the brace still holds [s]
   double lift_scale = 1.0;  ///< the share of the planned swing lift commanded now [-]
 };
@@ -134,20 +132,6 @@ struct BackwardBraceState {
 /// the fade, doc/balance.md "The backward brace").
 constexpr double kBraceFadeTime = 0.06;
 
-/// One cycle dt [s] of the backward brace (CaptureParams::hold_threshold; doc/balance.md "The
-/// backward brace"): with the deviation e_x [m] (measured minus expected minus bias, x of Q),
-/// `on_the_spot` (BraceOnTheSpot) and `valid` (a walk phase of the closed loop with a last
-/// deviation). Not on the spot: a running hold ends at once (a walk or a turn asked inside it is
-/// not walked with the swing foot down). Otherwise, when valid and e_x < −hold_threshold the hold
-/// restarts at max(hold_time, dt); else it runs down by dt. The lift share moves towards
-/// hold_lift_scale while it holds and towards 1 after, by at most dt / kBraceFadeTime per cycle.
-/// Returns true while it holds (the engine holds the paper's correction then, unless
-/// hold_keeps_correction). hold_threshold <= 0 (off): never, the state back to {0, 1}; a
-/// non-finite e_x or an invalid cycle starts no hold (a running one runs down).
-/// Allocation-free, noexcept.
-bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_spot, bool valid,
-                         double dt, BackwardBraceState* state) noexcept;
-
 /// Which brace this cycle's signals start (brace14; doc/balance.md "(brace14)"): −1 the backward
 /// brace (capture.hold_threshold > 0 and e_x < −hold_threshold, or hold_rate_threshold > 0,
 /// pitch_rate < −hold_rate_threshold and e_x <= −hold_rate_deviation), +1 the forward brace (the
@@ -157,15 +141,23 @@ bool UpdateBackwardBrace(const CaptureParams& params, double e_x, bool on_the_sp
 /// Non-finite e_x: 0.
 int BraceWanted(const CaptureParams& params, double e_x, double pitch_rate) noexcept;
 
-/// One cycle of the brace, backward and forward (brace14): UpdateBackwardBrace with the start
-/// from BraceWanted (e_x and the torso pitch rate). Off (both hold_threshold and
-/// hold_forward_threshold <= 0): never, the state back to {0, 1}. With hold_forward_threshold
-/// and hold_rate_threshold 0 it is UpdateBackwardBrace, cycle for cycle.
+/// One cycle dt [s] of the braces (CaptureParams::hold_threshold, hold_forward_threshold;
+/// doc/balance.md "The backward brace", "(brace14)"): with the deviation e_x [m] (measured minus
+/// expected minus bias, x of Q), the gyro's torso pitch rate [rad/s] (NaN: no rate start),
+/// `on_the_spot` (BraceOnTheSpot) and `valid` (a walk phase of the closed loop with a last
+/// deviation). Not on the spot: a running hold ends at once (a walk or a turn asked inside it is
+/// not walked with the swing foot down). Otherwise, when valid and BraceWanted starts a brace the
+/// hold restarts at max(hold_time, dt); else it runs down by dt. The lift share moves towards
+/// hold_lift_scale while it holds and towards 1 after, by at most dt / kBraceFadeTime per cycle.
+/// Returns true while it holds (the engine holds the paper's correction then, unless
+/// hold_keeps_correction). Both directions off (hold_threshold and hold_forward_threshold <= 0):
+/// never, the state back to {0, 1}; a non-finite e_x or an invalid cycle starts no hold (a
+/// running one runs down). Allocation-free, noexcept.
 bool UpdateBrace(const CaptureParams& params, double e_x, double pitch_rate, bool on_the_spot,
-                 bool valid, double dt, BackwardBraceState* state) noexcept;
+                 bool valid, double dt, BraceState* state) noexcept;
 
 /// The swing of `feet` with its lift (the planned step_height and a swing correction's extra
-/// lift) times lift_scale (BackwardBraceState::lift_scale, clamped to [0, 1]); the path in x, y
+/// lift) times lift_scale (BraceState::lift_scale, clamped to [0, 1]); the path in x, y
 /// and the yaw are unchanged. Lift scale 0: the swing foot stays on the ground.
 PhaseFeet BracedFeet(const PhaseFeet& feet, double lift_scale) noexcept;
 

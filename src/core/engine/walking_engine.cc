@@ -143,7 +143,7 @@ struct WalkingEngine::Impl {
     reaction = engine::PushReactionState{};
     capture = engine::CaptureStepState{};
     push_gate = engine::PushGateState{};
-    brace = engine::BackwardBraceState{};
+    brace = engine::BraceState{};
     com_offset = observer::ComOffsetState{};
     heat_relief = observer::HeatReliefState{};
     governor = engine::WalkGovernorState{};
@@ -698,15 +698,16 @@ struct WalkingEngine::Impl {
       return;
     }
     const std::array<double, 8>& f = s.sensors.fsr;  // LFoot FL, FR, RL, RR, then RFoot
-    const observer::SoleLoad l = observer::SoleLoadShares(f[0], f[1], f[2], f[3]);
-    const observer::SoleLoad r = observer::SoleLoadShares(f[4], f[5], f[6], f[7]);
-    if (!l.valid || !r.valid) return;
-    observer::UpdateSoleTilt(0, observer::SoleTilt(s.measured.z_S[0]), l, params.cycle_time,
-                             ob.sole_tilt_time_constant, ob.max_sole_tilt, 0.0, ob.sole_tilt_pitch,
-                             &sole_tilt);
-    observer::UpdateSoleTilt(1, observer::SoleTilt(s.measured.z_S[1]), r, params.cycle_time,
-                             ob.sole_tilt_time_constant, ob.max_sole_tilt, 0.0, ob.sole_tilt_pitch,
-                             &sole_tilt);
+    std::array<observer::SoleLoad, 2> load;
+    for (int i = 0; i < 2; ++i) {
+      load[i] = observer::SoleLoadShares(f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3]);
+      if (!load[i].valid) return;  // both feet loaded, or neither leg learns
+    }
+    for (int i = 0; i < 2; ++i) {
+      observer::UpdateSoleTilt(i, observer::SoleTilt(s.measured.z_S[i]), load[i], params.cycle_time,
+                               ob.sole_tilt_time_constant, ob.max_sole_tilt, 0.0,
+                               ob.sole_tilt_pitch, &sole_tilt);
+    }
   }
 
   // The measured CoM in the in-sync walking frame Q(u) against the in-sync pendulum's (eq. 10);
@@ -955,12 +956,11 @@ struct WalkingEngine::Impl {
     return request.mode == WalkRequest::Mode::kSpeed ? request.speed : planner.speed;
   }
 
-  // Beyond the paper: the backward brace (capture_step.h UpdateBackwardBrace), from the last
-  // cycle's deviation (as PushGateHolds): true while it holds (the paper's correction then holds
-  // too unless capture.hold_keeps_correction); the swing lift's share for CommandWalk. Writes
-  // brace.
-  // The forward brace and the start from the gyro's torso pitch rate (brace14:
-  // capture.hold_forward_threshold, hold_rate_threshold; UpdateBrace) take this cycle's gyro.
+  // Beyond the paper: the braces on the spot, backward and forward (capture_step.h UpdateBrace),
+  // from the last cycle's deviation (as PushGateHolds) and, for the rate start
+  // (capture.hold_rate_threshold), this cycle's gyro: true while one holds (the paper's
+  // correction then holds too unless capture.hold_keeps_correction); the swing lift's share for
+  // CommandWalk. Writes brace.
   bool BraceHolds(const Sensed& sensed) {
     const bool spot = engine::BraceOnTheSpot(
         params.capture, request.mode == WalkRequest::Mode::kSpeed, planner.speed, AskedSpeed());
@@ -1031,7 +1031,7 @@ struct WalkingEngine::Impl {
     const Eigen::Vector2d p_C =
         predicted.p_QC - (crossed ? s1.pendulum.s : Eigen::Vector2d::Zero());
     const double u = engine::PhaseProgress(sc.pendulum, tau_c);
-    // the backward brace brings the swing foot down (capture.hold_lift_scale)
+    // a brace brings the swing foot down (capture.hold_lift_scale)
     const engine::FeetPoses feet =
         engine::CalcFeetPoses(params, engine::BracedFeet(sc.feet, brace.lift_scale), u);
     engine::PostureTarget& target = c->target;
@@ -1042,12 +1042,12 @@ struct WalkingEngine::Impl {
     if (params.body_motion.torso_roll_planned) {
       // the planned roll (posture.h PlannedTorsoRoll): the paper's roll of the posture the phase
       // plans for its middle, the pendulum's CoM (less the slow loop's offset, as CommandBody
-      // takes it) and the feet at u = 0.5; none in the start phase (both feet down)
+      // takes it) and the feet at u = 0.5 (their y alone counts: no brace); none in the start
+      // phase (both feet down)
       double amplitude = 0.0;
       if (sc.pendulum.type != PhaseType::kStart) {
         const double t_mid = 0.5 * (sc.pendulum.t_b + sc.pendulum.t_e);
-        const engine::FeetPoses mid_feet =
-            engine::CalcFeetPoses(params, engine::BracedFeet(sc.feet, brace.lift_scale), 0.5);
+        const engine::FeetPoses mid_feet = engine::CalcFeetPoses(params, sc.feet, 0.5);
         engine::PostureTarget mid;
         mid.left = mid_feet.left;
         mid.right = mid_feet.right;
@@ -1463,7 +1463,7 @@ struct WalkingEngine::Impl {
   engine::PushReactionState reaction;                         // the fast loop (push_reaction.h)
   engine::CaptureStepState capture;          // the capture step forward/backward (capture_step.h)
   engine::PushGateState push_gate;           // a push is not an offset: the slow estimates hold
-  engine::BackwardBraceState brace;          // the backward brace (capture_step.h)
+  engine::BraceState brace;                  // the braces on the spot (capture_step.h)
   observer::ComOffsetState com_offset;       // the slow loop's persistent CoM offset (slow_loop.h)
   observer::HeatReliefState heat_relief;     // the slow loop's stance raise for hot knees
   engine::WalkGovernorState governor;        // the walk governor's speed scale (walk_governor.h)

@@ -232,45 +232,47 @@ GTEST_TEST(CaptureStepTest, StartsOnceHoldsTheCorrectionForTwoPhasesAndHandsBack
   EXPECT_FALSE(UpdateCaptureStep(params, -0.05, -0.1, true, 3, &q2, &s2));
 }
 
-// The backward brace (UpdateBackwardBrace): a hold starts only behind, beyond hold_threshold, on a
-// valid cycle; it restarts at hold_time and runs down by the cycle time; off clears it.
+// The backward brace (UpdateBrace with the forward brace and the rate start off): a hold starts
+// only behind, beyond hold_threshold, on a valid cycle; it restarts at hold_time and runs down by
+// the cycle time; off clears it.
 GTEST_TEST(CaptureStepTest, BackwardBraceStartsBehindTheThresholdAndHoldsForHoldTime) {
   CaptureParams p;
   p.hold_threshold = 0.015;
+  p.hold_forward_threshold = 0.0;  // the backward brace alone
+  p.hold_rate_threshold = 0.0;
   p.hold_time = 0.06;
   const double dt = 0.012;
-  BackwardBraceState s;
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.014, true, true, dt, &s));  // not beyond the threshold
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.05, true, true, dt, &s));    // forward: no
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, true, false, dt, &s));  // not a valid cycle: no
-  EXPECT_FALSE(
-      UpdateBackwardBrace(p, std::numeric_limits<double>::quiet_NaN(), true, true, dt, &s));
+  BraceState s;
+  EXPECT_FALSE(UpdateBrace(p, -0.014, 0.0, true, true, dt, &s));  // not beyond the threshold
+  EXPECT_FALSE(UpdateBrace(p, 0.05, 0.0, true, true, dt, &s));    // forward: no
+  EXPECT_FALSE(UpdateBrace(p, -0.05, 0.0, true, false, dt, &s));  // not a valid cycle: no
+  EXPECT_FALSE(UpdateBrace(p, std::numeric_limits<double>::quiet_NaN(), 0.0, true, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.016, true, true, dt, &s));
+  EXPECT_TRUE(UpdateBrace(p, -0.016, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.hold_s, 0.06, kExact);
   // the deviation back: the hold runs down by dt per cycle, 0.06 s = 5 cycles
   for (int k = 1; k <= 4; ++k) {
-    EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s)) << k;
+    EXPECT_TRUE(UpdateBrace(p, 0.0, 0.0, true, true, dt, &s)) << k;
     EXPECT_NEAR(s.hold_s, 0.06 - k * dt, kExact);
   }
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s));
+  EXPECT_FALSE(UpdateBrace(p, 0.0, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.hold_s, 0.0, kExact);
   // a running hold restarts at hold_time; an invalid cycle lets it run down
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, false, dt, &s));
+  EXPECT_TRUE(UpdateBrace(p, -0.02, 0.0, true, true, dt, &s));
+  EXPECT_TRUE(UpdateBrace(p, -0.02, 0.0, true, false, dt, &s));
   EXPECT_NEAR(s.hold_s, 0.06 - dt, kExact);
   // not on the spot (a walk or a turn asked): a running hold ends at once, none starts
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.02, false, true, dt, &s));
+  EXPECT_FALSE(UpdateBrace(p, -0.02, 0.0, false, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, false, true, dt, &s));
+  EXPECT_FALSE(UpdateBrace(p, -0.05, 0.0, false, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
   // a hold_time below the cycle holds for the cycle
   p.hold_time = 0.0;
-  EXPECT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
+  EXPECT_TRUE(UpdateBrace(p, -0.02, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.hold_s, dt, kExact);
   // off: never, the state cleared
   p.hold_threshold = 0.0;
-  EXPECT_FALSE(UpdateBackwardBrace(p, -0.05, true, true, dt, &s));
+  EXPECT_FALSE(UpdateBrace(p, -0.05, 0.0, true, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
   EXPECT_EQ(s.lift_scale, 1.0);
 }
@@ -280,23 +282,25 @@ GTEST_TEST(CaptureStepTest, BackwardBraceStartsBehindTheThresholdAndHoldsForHold
 GTEST_TEST(CaptureStepTest, BackwardBraceFadesTheLiftShareDownAndBack) {
   CaptureParams p;
   p.hold_threshold = 0.015;
+  p.hold_forward_threshold = 0.0;  // the backward brace alone
+  p.hold_rate_threshold = 0.0;
   p.hold_time = 0.1;
   p.hold_lift_scale = 0.3;
   const double dt = 0.012;
   const double rate = dt / kBraceFadeTime;
-  BackwardBraceState s;
-  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
+  BraceState s;
+  ASSERT_TRUE(UpdateBrace(p, -0.02, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 1.0 - rate, kExact);
-  ASSERT_TRUE(UpdateBackwardBrace(p, -0.02, true, true, dt, &s));
+  ASSERT_TRUE(UpdateBrace(p, -0.02, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 1.0 - 2.0 * rate, kExact);
-  for (int k = 0; k < 3; ++k) UpdateBackwardBrace(p, -0.02, true, true, dt, &s);
+  for (int k = 0; k < 3; ++k) UpdateBrace(p, -0.02, 0.0, true, true, dt, &s);
   EXPECT_NEAR(s.lift_scale, 0.3, kExact);  // 0.7 to fade at 0.2 a cycle: at its target, not past
   // released (0.1 s on): back up at the same rate to 1, not past
-  for (int k = 0; k < 8; ++k) EXPECT_TRUE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s));
+  for (int k = 0; k < 8; ++k) EXPECT_TRUE(UpdateBrace(p, 0.0, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 0.3, kExact);
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.0, true, true, dt, &s));
+  EXPECT_FALSE(UpdateBrace(p, 0.0, 0.0, true, true, dt, &s));
   EXPECT_NEAR(s.lift_scale, 0.3 + rate, kExact);
-  for (int k = 0; k < 10; ++k) UpdateBackwardBrace(p, 0.0, true, true, dt, &s);
+  for (int k = 0; k < 10; ++k) UpdateBrace(p, 0.0, 0.0, true, true, dt, &s);
   EXPECT_NEAR(s.lift_scale, 1.0, kExact);
 }
 
@@ -350,10 +354,9 @@ GTEST_TEST(CaptureStepTest, BraceWantedMirrorsTheBackwardBraceAndStartsEarlyFrom
   EXPECT_EQ(BraceWanted(p, 0.02, nan), 1);
 }
 
-// UpdateBrace: the hold of UpdateBackwardBrace with BraceWanted's start, in either direction;
-// off only when both directions are off; with the forward brace and the rate start off it is
-// UpdateBackwardBrace cycle for cycle.
-GTEST_TEST(CaptureStepTest, UpdateBraceHoldsForEitherDirectionAndIsTheBackwardBraceWhenTheyAreOff) {
+// UpdateBrace: the hold of the backward brace (the tests above) with BraceWanted's start, in
+// either direction; off only when both directions are off.
+GTEST_TEST(CaptureStepTest, UpdateBraceHoldsForEitherDirection) {
   CaptureParams p;
   p.hold_threshold = 0.015;
   p.hold_forward_threshold = 0.01;
@@ -362,7 +365,7 @@ GTEST_TEST(CaptureStepTest, UpdateBraceHoldsForEitherDirectionAndIsTheBackwardBr
   p.hold_time = 0.06;
   p.hold_lift_scale = 0.0;
   const double dt = 0.012;
-  BackwardBraceState s;
+  BraceState s;
   EXPECT_FALSE(UpdateBrace(p, 0.005, 0.5, true, true, dt, &s));
   EXPECT_TRUE(UpdateBrace(p, 0.005, 1.2, true, true, dt, &s));  // forward, from the rate
   EXPECT_NEAR(s.hold_s, 0.06, kExact);
@@ -382,22 +385,6 @@ GTEST_TEST(CaptureStepTest, UpdateBraceHoldsForEitherDirectionAndIsTheBackwardBr
   EXPECT_FALSE(UpdateBrace(p, 0.02, 2.0, true, true, dt, &s));
   EXPECT_EQ(s.hold_s, 0.0);
   EXPECT_EQ(s.lift_scale, 1.0);
-  // the forward brace and the rate start off: UpdateBackwardBrace, cycle for cycle
-  p.hold_threshold = 0.015;
-  p.hold_rate_threshold = 0.0;
-  BackwardBraceState a, b;
-  const double e[] = {0.0, -0.02, -0.01, 0.03, -0.016, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  for (double x : e) {
-    EXPECT_EQ(UpdateBrace(p, x, -3.0, true, true, dt, &a),
-              UpdateBackwardBrace(p, x, true, true, dt, &b));
-    EXPECT_EQ(a.hold_s, b.hold_s);
-    EXPECT_EQ(a.lift_scale, b.lift_scale);
-  }
-  // UpdateBackwardBrace ignores the forward brace and the rate start
-  p.hold_forward_threshold = 0.01;
-  p.hold_rate_threshold = 1.0;
-  BackwardBraceState c;
-  EXPECT_FALSE(UpdateBackwardBrace(p, 0.05, true, true, dt, &c));
 }
 
 // The braced swing foot: its height is lift_scale times the planned one over the whole swing (the
